@@ -1,0 +1,366 @@
+"""Intersection points of two ellipse outlines, robust to the float64 floor.
+
+Method (no quartic is ever solved):
+
+1. Map ellipse 1 onto the unit circle (translate by its centre, rotate by ``-theta_1``,
+   scale its axes to 1).  Ellipse 2 becomes the conic ``q(x) = (x-c)^T M (x-c) - 1``.
+2. Evaluate ``q`` on the circle ``x = (cos t, sin t)``.  This is a trigonometric
+   polynomial of degree two,
+
+       f(t) = E + C cos t + D sin t + A cos 2t + B sin 2t,
+
+   negative where the outline of ellipse 1 lies inside ellipse 2.  Its real roots are
+   the intersection points.  ``f`` is periodic, so the number of sign changes around
+   the circle is always even: an odd point count is impossible by construction.
+3. Sample ``f`` and ``f'`` at 16 equally spaced angles.  Every sign change of ``f``
+   brackets one root; an interval whose end values share a sign but whose slopes point
+   towards zero at both ends may hide a dip, found as the root of ``f'`` and kept only
+   if ``f`` there is negative beyond its rounding error bound.
+4. Polish each bracketed root by safeguarded Newton on ``f`` (never leaving the
+   bracket), so each angle is good to about one ulp.
+5. Chords are built in the circle frame from the half-angle identities
+   ``x(t_b) - x(t_a) = 2 sin((t_b - t_a)/2) (-sin t_m, cos t_m)``, so a tiny chord keeps
+   a direction accurate to the float64 floor.
+
+A dip shallower than the error bound is treated as tangency (no points): the true
+chord of such a configuration is below ~1e-8 of the size.
+"""
+
+import numpy as np
+from numba import njit
+
+N_SAMPLES = 16
+_T = np.arange(N_SAMPLES) * (2.0 * np.pi / N_SAMPLES)
+_COS = np.cos(_T)
+_SIN = np.sin(_T)
+_COS2 = np.cos(2.0 * _T)
+_SIN2 = np.sin(2.0 * _T)
+_H = 2.0 * np.pi / N_SAMPLES
+_EPS = np.finfo(np.float64).eps
+
+# classification of a pair returned by ellipse_pair_geometry
+DISJOINT = 0
+CROSSING = 1
+CONTAINED_1_IN_2 = 2
+CONTAINED_2_IN_1 = 3
+
+
+@njit(cache=True, inline="always")
+def _f(t, A, B, C, D, E):
+    c = np.cos(t)
+    s = np.sin(t)
+    c2 = c * c - s * s
+    s2 = 2.0 * s * c
+    f = E + C * c + D * s + A * c2 + B * s2
+    df = -C * s + D * c - 2.0 * A * s2 + 2.0 * B * c2
+    d2f = -C * c - D * s - 4.0 * A * c2 - 4.0 * B * s2
+    return f, df, d2f
+
+
+@njit(cache=True)
+def _polish_root(lo, hi, flo, fhi, A, B, C, D, E):
+    """Root of f in [lo, hi] (f(lo) and f(hi) on opposite sides of 0), Newton + bisection."""
+    neg_lo = flo < 0.0
+    t = lo + (hi - lo) * flo / (flo - fhi)
+    if not (lo < t < hi):
+        t = 0.5 * (lo + hi)
+    for _ in range(60):
+        f, df, _d2 = _f(t, A, B, C, D, E)
+        if f == 0.0:
+            return t
+        if (f < 0.0) == neg_lo:
+            lo = t
+        else:
+            hi = t
+        if df != 0.0:
+            tn = t - f / df
+        else:
+            tn = 0.5 * (lo + hi)
+        if not (lo < tn < hi):
+            tn = 0.5 * (lo + hi)
+        if abs(tn - t) <= 2.0 * _EPS * max(abs(t), 1.0) or hi - lo <= 2.0 * _EPS * max(
+            abs(t), 1.0
+        ):
+            return tn
+        t = tn
+    return t
+
+
+@njit(cache=True)
+def _polish_extremum(lo, hi, dlo, dhi, A, B, C, D, E):
+    """Root of f' in [lo, hi] (f'(lo), f'(hi) of opposite sign)."""
+    neg_lo = dlo < 0.0
+    t = lo + (hi - lo) * dlo / (dlo - dhi)
+    if not (lo < t < hi):
+        t = 0.5 * (lo + hi)
+    for _ in range(60):
+        _f0, df, d2f = _f(t, A, B, C, D, E)
+        if df == 0.0:
+            return t
+        if (df < 0.0) == neg_lo:
+            lo = t
+        else:
+            hi = t
+        if d2f != 0.0:
+            tn = t - df / d2f
+        else:
+            tn = 0.5 * (lo + hi)
+        if not (lo < tn < hi):
+            tn = 0.5 * (lo + hi)
+        if abs(tn - t) <= 4.0 * _EPS * max(abs(t), 1.0) or hi - lo <= 4.0 * _EPS:
+            return tn
+        t = tn
+    return t
+
+
+# Below this angular span a chord's two ends are re-solved relative to the extremum
+# between them, so that its midpoint and direction stay accurate to the float64 floor
+# even when the ends themselves are ill-conditioned (near tangency).
+CLOSE_PAIR_SPAN = 0.05
+
+
+@njit(cache=True, inline="always")
+def _g(te, u, A, B, C, D):
+    """f(te + u) - f(te) without cancellation (difference formulas), and f'(te + u)."""
+    su2 = np.sin(0.5 * u)
+    su = np.sin(u)
+    sh1 = np.sin(te + 0.5 * u)
+    ch1 = np.cos(te + 0.5 * u)
+    sh2 = np.sin(2.0 * te + u)
+    ch2 = np.cos(2.0 * te + u)
+    g = -2.0 * C * sh1 * su2 + 2.0 * D * ch1 * su2 - 2.0 * A * sh2 * su + 2.0 * B * ch2 * su
+    t = te + u
+    c = np.cos(t)
+    s = np.sin(t)
+    dg = -C * s + D * c - 2.0 * A * (2.0 * s * c) + 2.0 * B * (c * c - s * s)
+    return g, dg
+
+
+@njit(cache=True)
+def _solve_offset(te, target, lo, hi, A, B, C, D):
+    """Offset u in [lo, hi] with g(u) = target, g(lo) - target and g(hi) - target of
+    opposite sign; safeguarded Newton."""
+    glo, _ = _g(te, lo, A, B, C, D)
+    neg_lo = glo - target < 0.0
+    u = 0.5 * (lo + hi)
+    for _ in range(60):
+        g, dg = _g(te, u, A, B, C, D)
+        r = g - target
+        if r == 0.0:
+            return u
+        if (r < 0.0) == neg_lo:
+            lo = u
+        else:
+            hi = u
+        un = u - r / dg if dg != 0.0 else 0.5 * (lo + hi)
+        if not (lo < un < hi):
+            un = 0.5 * (lo + hi)
+        if abs(un - u) <= 2.0 * _EPS * abs(u) or hi - lo <= 2.0 * _EPS * abs(u):
+            return un
+        u = un
+    return u
+
+
+@njit(cache=True)
+def chord_midangle(ta, tb, A, B, C, D, E):
+    """Mid-angle and half-span of the chord from root ``ta`` to the next root ``tb``.
+
+    For short chords the ends are recomputed as ``te + u`` around the extremum ``te``
+    of f between them, solving ``f(te + u) - f(te) = -f(te)`` with difference formulas:
+    an error in ``f(te)`` moves both ends in opposite directions and leaves the midpoint
+    untouched.
+    """
+    if tb < ta:
+        tb += 2.0 * np.pi
+    span = tb - ta
+    if span >= CLOSE_PAIR_SPAN or span <= 0.0:
+        return 0.5 * (ta + tb), 0.5 * span
+    _fa, dfa, _ = _f(ta, A, B, C, D, E)
+    _fb, dfb, _ = _f(tb, A, B, C, D, E)
+    if not (dfa < 0.0 < dfb) and not (dfb < 0.0 < dfa):
+        return 0.5 * (ta + tb), 0.5 * span
+    te = _polish_extremum(ta, tb, dfa, dfb, A, B, C, D, E)
+    fe, _d, _d2 = _f(te, A, B, C, D, E)
+    target = -fe
+    um = _solve_offset(te, target, ta - te - 0.5 * span, 0.0, A, B, C, D)
+    up = _solve_offset(te, target, 0.0, tb - te + 0.5 * span, A, B, C, D)
+    return te + 0.5 * (um + up), 0.5 * (up - um)
+
+
+@njit(cache=True)
+def circle_frame_coefficients(x1, y1, c1, s1, a1, b1, x2, y2, c2, s2, a2, b2):
+    """Coefficients (A, B, C, D, E), error bound of f, and the centre of 2 in circle frame.
+
+    Ellipse i: centre (xi, yi), axis (ci, si) = (cos, sin) of theta_i, semi-axis ai along
+    the axis and bi across it.
+    """
+    wx = x2 - x1
+    wy = y2 - y1
+    dxr = c1 * wx + s1 * wy
+    dyr = -s1 * wx + c1 * wy
+    ux = c1 * c2 + s1 * s2  # cos(theta2 - theta1)
+    uy = c1 * s2 - s1 * c2  # sin(theta2 - theta1)
+    ia = 1.0 / (a2 * a2)
+    ib = 1.0 / (b2 * b2)
+    m11 = a1 * a1 * (ux * ux * ia + uy * uy * ib)
+    m12 = a1 * b1 * (ux * uy * (ia - ib))
+    m22 = b1 * b1 * (uy * uy * ia + ux * ux * ib)
+    qx = dxr / a1
+    qy = dyr / b1
+    A = 0.5 * (m11 - m22)
+    B = m12
+    C = -2.0 * (m11 * qx + m12 * qy)
+    D = -2.0 * (m12 * qx + m22 * qy)
+    t1 = m11 * qx * qx
+    t2 = 2.0 * m12 * qx * qy
+    t3 = m22 * qy * qy
+    E = 0.5 * (m11 + m22) + t1 + t2 + t3 - 1.0
+    scale = abs(A) + abs(B) + abs(C) + abs(D) + 0.5 * (m11 + m22) + t1 + abs(t2) + t3 + 1.0
+    err = 32.0 * _EPS * scale
+    return A, B, C, D, E, err, qx, qy
+
+
+@njit(cache=True)
+def circle_frame_roots(A, B, C, D, E, err, roots, entering):
+    """Roots of f on [0, 2pi), sorted, into ``roots``; ``entering[k]`` is True where the
+    outline of ellipse 1 enters ellipse 2 (f turns negative).  Returns the count (0, 2, 4)
+    and whether f was negative at every sample (ellipse 1 possibly inside 2)."""
+    n = 0
+    # bound on |f''|: deviation from the chord over one interval is at most M h^2 / 8
+    bow = (abs(C) + abs(D) + 4.0 * abs(A) + 4.0 * abs(B)) * _H * _H / 8.0
+    f_first = E + C + A  # t = 0
+    df_first = D + 2.0 * B
+    f0 = f_first
+    df0 = df_first
+    all_neg = f0 < 0.0
+    for k in range(N_SAMPLES):
+        if k + 1 < N_SAMPLES:
+            c = _COS[k + 1]
+            s = _SIN[k + 1]
+            c2 = _COS2[k + 1]
+            s2 = _SIN2[k + 1]
+            f1 = E + C * c + D * s + A * c2 + B * s2
+            df1 = -C * s + D * c - 2.0 * A * s2 + 2.0 * B * c2
+            if f1 >= 0.0:
+                all_neg = False
+        else:
+            f1 = f_first
+            df1 = df_first
+        t0 = _T[k]
+        t1 = t0 + _H
+        fa = f0
+        dfa = df0
+        f0 = f1
+        df0 = df1
+        in0 = fa < 0.0
+        in1 = f1 < 0.0
+        if in0 != in1:
+            if n < 6:
+                roots[n] = _polish_root(t0, t1, fa, f1, A, B, C, D, E)
+                entering[n] = in1
+            n += 1
+            continue
+        sg = -1.0 if in0 else 1.0
+        # a dip towards zero needs slopes pointing at zero at both ends ...
+        if not (sg * dfa < 0.0 and sg * df1 > 0.0):
+            continue
+        # ... and end values close enough to zero for the curvature to reach it
+        if min(sg * fa, sg * f1) > bow:
+            continue
+        te = _polish_extremum(t0, t1, dfa, df1, A, B, C, D, E)
+        fe, _d, _d2 = _f(te, A, B, C, D, E)
+        if sg * fe < -err:
+            if n < 5:
+                roots[n] = _polish_root(t0, te, fa, fe, A, B, C, D, E)
+                entering[n] = not in0
+                roots[n + 1] = _polish_root(te, t1, fe, f1, A, B, C, D, E)
+                entering[n + 1] = in0
+            n += 2
+    if n > 6:
+        n = 6  # cannot happen for a degree-2 trigonometric polynomial; guard the buffers
+    # Rounding noise can at worst add pairs of roots that lie within ~sqrt(err) of each
+    # other; drop the closest neighbouring pair until at most four remain.
+    while n > 4:
+        jbest = 0
+        gbest = np.inf
+        for j in range(n):
+            jn = j + 1 if j + 1 < n else 0
+            gap = roots[jn] - roots[j]
+            if gap < 0.0:
+                gap += 2.0 * np.pi
+            if gap < gbest:
+                gbest = gap
+                jbest = j
+        jn = jbest + 1 if jbest + 1 < n else 0
+        m = 0
+        for j in range(n):
+            if j != jbest and j != jn:
+                roots[m] = roots[j]
+                entering[m] = entering[j]
+                m += 1
+        n = m
+    return n, all_neg
+
+
+@njit(cache=True)
+def ellipse_pair_geometry(x1, y1, c1, s1, a1, b1, x2, y2, c2, s2, a2, b2, roots, entering):
+    """Classify the pair and find the intersection angles on ellipse 1.
+
+    Returns (kind, n_points, A, B, C, D, E) with ``kind`` one of DISJOINT, CROSSING,
+    CONTAINED_1_IN_2, CONTAINED_2_IN_1; ``roots[:n_points]`` hold the angles (circle
+    frame of ellipse 1).  A coincident pair (f within rounding of zero everywhere) is
+    reported as CONTAINED_2_IN_1.
+    """
+    A, B, C, D, E, err, qx, qy = circle_frame_coefficients(
+        x1, y1, c1, s1, a1, b1, x2, y2, c2, s2, a2, b2
+    )
+    n, all_neg = circle_frame_roots(A, B, C, D, E, err, roots, entering)
+    kind = DISJOINT
+    if n > 0:
+        kind = CROSSING
+    elif abs(A) + abs(B) + abs(C) + abs(D) + abs(E) <= err:
+        kind = CONTAINED_2_IN_1
+    elif all_neg:
+        kind = CONTAINED_1_IN_2
+    elif qx * qx + qy * qy < 1.0:
+        kind = CONTAINED_2_IN_1
+    return kind, n, A, B, C, D, E
+
+
+@njit(cache=True, inline="always")
+def circle_to_world_offset(c1, s1, a1, b1, u, v):
+    """Vector (u, v) of ellipse 1's circle frame, mapped to the world (no translation)."""
+    ex = a1 * u
+    ey = b1 * v
+    return c1 * ex - s1 * ey, s1 * ex + c1 * ey
+
+
+@njit(cache=True)
+def _intersections_kernel(x1, y1, t1, a1, b1, x2, y2, t2, a2, b2):
+    roots = np.empty(6)
+    entering = np.empty(6, dtype=np.bool_)
+    c1 = np.cos(t1)
+    s1 = np.sin(t1)
+    kind, n, _A, _B, _C, _D, _E = ellipse_pair_geometry(
+        x1, y1, c1, s1, a1, b1, x2, y2, np.cos(t2), np.sin(t2), a2, b2, roots, entering
+    )
+    out = np.empty((n, 2))
+    for k in range(n):
+        ox, oy = circle_to_world_offset(c1, s1, a1, b1, np.cos(roots[k]), np.sin(roots[k]))
+        out[k, 0] = x1 + ox
+        out[k, 1] = y1 + oy
+    return out
+
+
+def ellipse_intersections(e1, e2):
+    """Points where two ellipse outlines cross.
+
+    ``e = (cx, cy, a, b, theta)``: centre, semi-axis ``a`` along angle ``theta``,
+    semi-axis ``b`` across.  Returns a float64 array of shape ``(k, 2)``, ``k`` in
+    {0, 2, 4}, ordered counter-clockwise along the outline of ``e1``.
+    """
+    x1, y1, a1, b1, t1 = (float(v) for v in e1)
+    x2, y2, a2, b2, t2 = (float(v) for v in e2)
+    if min(a1, b1, a2, b2) <= 0.0:
+        raise ValueError("ellipse semi-axes must be positive")
+    return _intersections_kernel(x1, y1, t1, a1, b1, x2, y2, t2, a2, b2)

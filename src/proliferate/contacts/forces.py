@@ -1,0 +1,153 @@
+"""Force laws on top of the contact geometry (MODEL.md, section Contacts).
+
+Every pair kernel returns ``(fx, fy, tau1, tau2, cx, cy, measure)``: the force on
+particle 1 (particle 2 feels exactly ``-F``), the torques about each particle's own
+centre, the contact point used for the stress virial, and an overlap measure for the
+engine's sanity checks (rods: penetration depth ``R_c1 + R_c2 - |delta|``; ellipses: the
+total chord length).  All zero when the particles do not touch.
+
+Rods (Hertz)::
+
+    F = (Y/2) sqrt(R_eff) (R_c1 + R_c2 - |delta|)^{3/2} delta/|delta|,
+    R_eff = R_c1 R_c2 / (R_c1 + R_c2)  (= R_c/2 for equal radii, the paper's law)
+
+applied at the midpoint of the two frame contact points.
+
+Ellipses (chord law): for each chord from an outline point where ellipse 1 enters
+ellipse 2 to the next point where it leaves (counter-clockwise along ellipse 1), a force
+``k_e * rot90(p_b - p_a)`` on 1 at the chord midpoint: magnitude ``k_e |c|``, normal to
+the chord, pointing into 1.  Two points give one chord; four points (crossing ellipses)
+give two, and the forces and torques of both are summed; this pairing closes the overlap
+polygon, so Newton's third law and the torque balance hold exactly.  For chords
+spanning less than half the outline this is MODEL.md's rule ``u . (r_i - m) > 0``; it
+stays continuous beyond that.  Containment (one outline wholly inside the other, or
+coincident ellipses): a force ``k_e * 2 min(a, b)`` of the inner ellipse along the line
+of centres (``+n_1`` when the centres coincide), no torque; the engine counts it.
+"""
+
+import numpy as np
+from numba import njit
+
+from .ellipse import (
+    CONTAINED_1_IN_2,
+    CONTAINED_2_IN_1,
+    CROSSING,
+    DISJOINT,
+    chord_midangle,
+    circle_to_world_offset,
+    ellipse_pair_geometry,
+)
+from .rounded_rect import frame_contact, frame_half_extents
+
+
+@njit(cache=True)
+def rod_pair_force(x1, y1, c1, s1, hx1, hy1, rc1, x2, y2, c2, s2, hx2, hy2, rc2, stiffness):
+    """Hertzian repulsion between two rounded rectangles given by their inner frames."""
+    sd, p1x, p1y, p2x, p2y, nx, ny = frame_contact(
+        x1, y1, c1, s1, hx1, hy1, x2, y2, c2, s2, hx2, hy2
+    )
+    h = rc1 + rc2 - sd
+    if h <= 0.0:
+        return 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
+    reff = rc1 * rc2 / (rc1 + rc2)
+    f = 0.5 * stiffness * np.sqrt(reff) * h * np.sqrt(h)
+    fx = f * nx
+    fy = f * ny
+    cx = 0.5 * (p1x + p2x)
+    cy = 0.5 * (p1y + p2y)
+    tau1 = (cx - x1) * fy - (cy - y1) * fx
+    tau2 = -((cx - x2) * fy - (cy - y2) * fx)
+    return fx, fy, tau1, tau2, cx, cy, h
+
+
+@njit(cache=True)
+def ellipse_pair_force(x1, y1, c1, s1, a1, b1, x2, y2, c2, s2, a2, b2, stiffness, roots, entering):
+    """Chord-law repulsion between two ellipses; ``roots``/``entering`` are scratch (6,).
+
+    Returns the common tuple plus the pair's kind (DISJOINT, CROSSING, CONTAINED_*) and
+    its number of intersection points.
+    """
+    kind, n, A, B, C, D, E = ellipse_pair_geometry(
+        x1, y1, c1, s1, a1, b1, x2, y2, c2, s2, a2, b2, roots, entering
+    )
+    if kind == DISJOINT:
+        return 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, kind, 0
+    wx = x2 - x1
+    wy = y2 - y1
+    if kind != CROSSING:
+        d = np.sqrt(wx * wx + wy * wy)
+        if d > 0.0:
+            ex = -wx / d
+            ey = -wy / d
+        else:
+            ex = c1
+            ey = s1
+        if kind == CONTAINED_1_IN_2:
+            width = 2.0 * min(a1, b1)
+        else:
+            width = 2.0 * min(a2, b2)
+        f = stiffness * width
+        return f * ex, f * ey, 0.0, 0.0, x1 + 0.5 * wx, y1 + 0.5 * wy, width, kind, 0
+    fx = 0.0
+    fy = 0.0
+    tau1 = 0.0
+    tau2 = 0.0
+    mxs = 0.0
+    mys = 0.0
+    total = 0.0
+    first = 0 if entering[0] else 1
+    nchords = 0
+    for j in range(first, n, 2):
+        tb = roots[j + 1] if j + 1 < n else roots[0]
+        tm, half = chord_midangle(roots[j], tb, A, B, C, D, E)
+        sh = np.sin(half)
+        ch = np.cos(half)
+        sm = np.sin(tm)
+        cm = np.cos(tm)
+        chx, chy = circle_to_world_offset(c1, s1, a1, b1, -2.0 * sh * sm, 2.0 * sh * cm)
+        mx, my = circle_to_world_offset(c1, s1, a1, b1, ch * cm, ch * sm)
+        Fx = -stiffness * chy
+        Fy = stiffness * chx
+        fx += Fx
+        fy += Fy
+        tau1 += mx * Fy - my * Fx
+        tau2 -= (mx - wx) * Fy - (my - wy) * Fx
+        mxs += mx
+        mys += my
+        total += np.sqrt(chx * chx + chy * chy)
+        nchords += 1
+    return fx, fy, tau1, tau2, x1 + mxs / nchords, y1 + mys / nchords, total, kind, n
+
+
+def rod_force(r1, r2, stiffness):
+    """Force on rod 1 from rod 2, ``r = (cx, cy, theta, L, W, R_c)``.
+
+    Returns ``(force (2,), torque1, torque2, contact_point (2,), overlap)``.
+    """
+    x1, y1, t1, L1, W1, R1 = (float(v) for v in r1)
+    x2, y2, t2, L2, W2, R2 = (float(v) for v in r2)
+    hx1, hy1 = frame_half_extents(L1, W1, R1)
+    hx2, hy2 = frame_half_extents(L2, W2, R2)
+    fx, fy, ta, tb, cx, cy, h = rod_pair_force(
+        x1, y1, np.cos(t1), np.sin(t1), hx1, hy1, R1,
+        x2, y2, np.cos(t2), np.sin(t2), hx2, hy2, R2, float(stiffness),
+    )
+    return np.array([fx, fy]), ta, tb, np.array([cx, cy]), h
+
+
+def ellipse_force(e1, e2, stiffness):
+    """Force on ellipse 1 from ellipse 2, ``e = (cx, cy, a, b, theta)``.
+
+    Returns ``(force (2,), torque1, torque2, contact_point (2,), chord_length, kind)``
+    with ``kind`` one of "disjoint", "crossing", "contained".
+    """
+    x1, y1, a1, b1, t1 = (float(v) for v in e1)
+    x2, y2, a2, b2, t2 = (float(v) for v in e2)
+    roots = np.empty(6)
+    entering = np.empty(6, dtype=np.bool_)
+    fx, fy, ta, tb, cx, cy, m, kind, _n = ellipse_pair_force(
+        x1, y1, np.cos(t1), np.sin(t1), a1, b1,
+        x2, y2, np.cos(t2), np.sin(t2), a2, b2, float(stiffness), roots, entering,
+    )
+    name = {DISJOINT: "disjoint", CROSSING: "crossing"}.get(kind, "contained")
+    return np.array([fx, fy]), ta, tb, np.array([cx, cy]), m, name

@@ -1,0 +1,116 @@
+"""High-precision reference for ellipse intersections (mpmath, 60 digits).
+
+Two independent formulations: the outline of ellipse 1 parametrised as a unit circle and
+the other conic evaluated on it (roots of a complex quartic in z = exp(i t)), and the
+same with the roles swapped.  The tests require them to agree before trusting either.
+"""
+
+import mpmath as mp
+import numpy as np
+
+DPS = 60
+
+
+def _points_on_first(e1, e2):
+    x1, y1, a1, b1, t1 = (mp.mpf(v) for v in e1)
+    x2, y2, a2, b2, t2 = (mp.mpf(v) for v in e2)
+    c1, s1 = mp.cos(t1), mp.sin(t1)
+    phi = t2 - t1
+    ux, uy = mp.cos(phi), mp.sin(phi)
+    wx, wy = x2 - x1, y2 - y1
+    dxr = c1 * wx + s1 * wy
+    dyr = -s1 * wx + c1 * wy
+    ia, ib = 1 / a2**2, 1 / b2**2
+    m11 = a1 * a1 * (ux * ux * ia + uy * uy * ib)
+    m12 = a1 * b1 * ux * uy * (ia - ib)
+    m22 = b1 * b1 * (uy * uy * ia + ux * ux * ib)
+    qx, qy = dxr / a1, dyr / b1
+    A = (m11 - m22) / 2
+    B = m12
+    C = -2 * (m11 * qx + m12 * qy)
+    D = -2 * (m12 * qx + m22 * qy)
+    E = (m11 + m22) / 2 + m11 * qx * qx + 2 * m12 * qx * qy + m22 * qy * qy - 1
+    coeffs = [(A - 1j * B) / 2, (C - 1j * D) / 2, E, (C + 1j * D) / 2, (A + 1j * B) / 2]
+    coeffs = [mp.mpc(c) for c in coeffs]
+    # exact circles: f has degree one in cos/sin, z^2 f loses its outer coefficients
+    while len(coeffs) > 1 and coeffs[0] == 0 and coeffs[-1] == 0:
+        coeffs = coeffs[1:-1]
+    if len(coeffs) == 1:
+        return []
+    roots = mp.polyroots(coeffs, maxsteps=400, extraprec=4 * DPS)
+    pts = []
+    for z in roots:
+        if abs(abs(z) - 1) < mp.mpf(10) ** (-DPS // 2 + 5):
+            t = mp.arg(z)
+            ex, ey = a1 * mp.cos(t), b1 * mp.sin(t)
+            pts.append((x1 + c1 * ex - s1 * ey, y1 + s1 * ex + c1 * ey))
+    return pts
+
+
+def reference_points(e1, e2):
+    """Intersection points as a list of mpf pairs, checked by the swapped formulation."""
+    with mp.workdps(DPS):
+        p = _points_on_first(e1, e2)
+        q = _points_on_first(e2, e1)
+        if len(p) != len(q):
+            raise AssertionError(f"reference formulations disagree on the count: {len(p)} vs {len(q)}")
+        for a in p:
+            d = min(mp.sqrt((a[0] - b[0]) ** 2 + (a[1] - b[1]) ** 2) for b in q)
+            if d > mp.mpf(10) ** (-DPS // 3):
+                raise AssertionError(f"reference formulations disagree by {d}")
+        return p
+
+
+def as_float(points):
+    return np.array([[float(x), float(y)] for x, y in points]).reshape(-1, 2)
+
+
+def ulp_perturbed(e, rng):
+    """The ellipse with each input moved by one ulp in a random direction."""
+    return tuple(float(np.nextafter(v, np.inf if rng.random() < 0.5 else -np.inf)) for v in e)
+
+
+def _match_error(ours, ref):
+    """Largest distance from a reference point to its nearest computed point."""
+    if len(ref) == 0:
+        return 0.0
+    return max(float(np.min(np.hypot(*(ours - r).T))) for r in ref)
+
+
+def evaluate_case(e1, e2, solver, rng, reference=None):
+    """Judge ``solver(e1, e2) -> (k, 2) points`` on one pair against the reference.
+
+    Returns a dict: ``count_ok`` (count right, or exempt because the true chord is below
+    1e-7 of the size), ``even``, ``exempt``, ``error`` (largest point error), ``tol``
+    (allowed error: 16x the one-ulp input spread plus 16 eps of the size and position).
+    """
+    ref = as_float(reference_points(e1, e2)) if reference is None else reference
+    size = max(e1[2], e1[3], e2[2], e2[3])
+    pos = max(abs(e1[0]), abs(e1[1]), abs(e2[0]), abs(e2[1]))
+    # shortest chord between neighbouring true points decides the exemption
+    shortest = np.inf
+    if len(ref) >= 2:
+        for i in range(len(ref)):
+            for j in range(i + 1, len(ref)):
+                shortest = min(shortest, float(np.hypot(*(ref[i] - ref[j]))))
+    exempt = shortest < 1e-7 * size
+    ours = np.asarray(solver(e1, e2), dtype=float).reshape(-1, 2)
+    out = {"n_ref": len(ref), "n": len(ours), "even": len(ours) % 2 == 0, "exempt": exempt}
+    out["count_ok"] = exempt or len(ours) == len(ref)
+    if len(ours) == len(ref) and len(ref) > 0 and not exempt:
+        spread = 0.0
+        for _ in range(2):
+            p1 = ulp_perturbed(e1, rng)
+            p2 = ulp_perturbed(e2, rng)
+            pref = as_float(reference_points(p1, p2))
+            if len(pref) == len(ref):
+                spread = max(spread, _match_error(pref, ref))
+        out["error"] = _match_error(ours, ref)
+        out["tol"] = 16 * spread + 16 * np.finfo(float).eps * (size + pos)
+        out["spread"] = spread
+    else:
+        out["error"] = 0.0
+        out["tol"] = np.inf
+        out["spread"] = 0.0
+    out["points_ok"] = out["error"] <= out["tol"]
+    return out

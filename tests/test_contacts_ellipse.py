@@ -1,0 +1,160 @@
+"""Ellipse intersections and the chord law against a 60-digit reference."""
+
+import functools
+
+import numpy as np
+import pytest
+
+from proliferate.contacts import ellipse_force, ellipse_intersections
+from proliferate.contacts.adversarial import CATEGORIES, generate_cases, naive_intersections
+from reference_ellipse import as_float, evaluate_case, reference_points
+
+N_CASES = 30
+
+
+@functools.lru_cache(maxsize=None)
+def _cases_with_reference(category):
+    cases = generate_cases(category, N_CASES, seed=1)
+    return [(e1, e2, as_float(reference_points(e1, e2))) for e1, e2 in cases]
+
+
+@pytest.mark.parametrize("category", CATEGORIES)
+def test_counts_and_points_match_reference(category):
+    rng = np.random.default_rng(7)
+    failures = []
+    for e1, e2, ref in _cases_with_reference(category):
+        r = evaluate_case(e1, e2, ellipse_intersections, rng, reference=ref)
+        assert r["even"], (e1, e2, r)
+        if not (r["count_ok"] and r["points_ok"]):
+            failures.append((e1, e2, r))
+    assert not failures, failures[:3]
+
+
+def test_expected_counts_by_construction():
+    """Counts known without any solver: gaps 0, containment 0, crossings 4, overlaps 2."""
+    for cat, n in (("tangent_gap", 0), ("contained", 0), ("crossing4", 4), ("tangent_overlap", 2),
+                   ("daughters_grown", 2), ("circles", 2), ("circles_same_x", 2)):
+        for e1, e2 in generate_cases(cat, N_CASES, seed=3):
+            assert len(ellipse_intersections(e1, e2)) == n, (cat, e1, e2)
+
+
+def test_checker_catches_the_naive_quartic():
+    """The same judge must fail the textbook solver somewhere, or it proves nothing."""
+    rng = np.random.default_rng(0)
+    bad = 0
+    for cat in ("tangent_overlap", "far_from_origin", "daughters_grown", "circles_same_x"):
+        for e1, e2, ref in _cases_with_reference(cat)[:10]:
+            r = evaluate_case(e1, e2, naive_intersections, rng, reference=ref)
+            bad += not (r["count_ok"] and r["points_ok"] and r["even"])
+    assert bad > 0
+
+
+@pytest.mark.parametrize("category", ["tangent_overlap", "daughters_grown", "generic", "far_from_origin", "circles"])
+def test_chord_midpoint_and_direction(category):
+    """Two-point contacts: force normal to the true chord, at its midpoint, of size k|c|."""
+    k = 3.0
+    rng = np.random.default_rng(2)
+    for e1, e2, ref in _cases_with_reference(category):
+        if len(ref) != 2:
+            continue
+        # the length of a nearly tangent chord is as ill-conditioned as its ends
+        ends_tol = evaluate_case(e1, e2, ellipse_intersections, rng, reference=ref)["tol"]
+        size = max(e1[2], e1[3], e2[2], e2[3])
+        chord = ref[1] - ref[0]
+        mid = 0.5 * (ref[0] + ref[1])
+        f, _t1, _t2, c, m, kind = ellipse_force(e1, e2, k)
+        assert kind == "crossing"
+        pos = max(abs(e1[0]), abs(e1[1]))
+        assert np.hypot(*(c - mid)) <= 2e-14 * size + 4 * np.spacing(pos), (e1, e2)
+        direction_err = abs(f @ chord) / (np.linalg.norm(f) * np.linalg.norm(chord))
+        # the reference chord of a nearly tangent pair is itself only as good as its ends
+        ends_err = 4 * np.spacing(max(pos, size)) / np.linalg.norm(chord)
+        assert direction_err <= 1e-14 + ends_err, (e1, e2, direction_err)
+        assert abs(np.linalg.norm(f) / k - np.linalg.norm(chord)) <= 1e-13 * size + 2 * ends_tol
+
+
+def _force_tol(k, e1, e2, chord, shift=0.0):
+    """Rounding bound for a chord force: the ends of a chord of length c move by
+    ~ eps * size * size / c when the inputs move by eps * size (tangency conditioning)."""
+    size = max(e1[2], e1[3], e2[2], e2[3])
+    pos = size + max(abs(np.asarray(e1[:2])).max(), abs(np.asarray(e2[:2])).max(), abs(shift))
+    eps = np.finfo(float).eps
+    return k * (64 * eps * pos + 8 * eps * pos * size / max(chord, 1e-300))
+
+
+def _all_pairs():
+    out = []
+    for cat in ("generic", "crossing4", "tangent_overlap", "contained", "circles"):
+        out += generate_cases(cat, 10, seed=5)
+    return out
+
+
+def test_swap_newton_and_torque_balance():
+    k = 2.0
+    for e1, e2 in _all_pairs():
+        f12, ta, tb, _c, m, kind = ellipse_force(e1, e2, k)
+        f21, tb2, ta2, _c2, m2, kind2 = ellipse_force(e2, e1, k)
+        scale = k * max(e1[2], e1[3], e2[2], e2[3])
+        tol = _force_tol(k, e1, e2, m)
+        assert kind == kind2
+        assert np.allclose(f12, -f21, atol=tol, rtol=0), (e1, e2)
+        assert abs(ta - ta2) <= 2 * tol and abs(tb - tb2) <= 2 * tol
+        # total angular momentum change: tau1 + tau2 + r1 x F1 + r2 x F2 = 0
+        r1, r2 = np.array(e1[:2]), np.array(e2[:2])
+        cross = lambda a, b: a[0] * b[1] - a[1] * b[0]
+        total = ta + tb + cross(r1, f12) + cross(r2, -f12)
+        assert abs(total) <= 1e-13 * scale * (1 + np.abs(r1).max()), (e1, e2, total)
+        p = ellipse_intersections(e1, e2)
+        q = ellipse_intersections(e2, e1)
+        assert len(p) == len(q)
+        for a in p:
+            assert np.min(np.hypot(*(q - a).T)) < tol / k
+
+
+def test_translation_and_rotation_invariance():
+    k = 1.5
+    rng = np.random.default_rng(11)
+    for e1, e2 in _all_pairs():
+        f, ta, tb, c, m, kind = ellipse_force(e1, e2, k)
+        p = ellipse_intersections(e1, e2)
+        shift = rng.uniform(-100, 100, 2)
+        s1 = (e1[0] + shift[0], e1[1] + shift[1]) + e1[2:]
+        s2 = (e2[0] + shift[0], e2[1] + shift[1]) + e2[2:]
+        fs, tas, tbs, cs, ms, _ = ellipse_force(s1, s2, k)
+        tol = _force_tol(k, e1, e2, m, shift=np.abs(shift).max())
+        assert np.allclose(fs, f, atol=tol) and abs(tas - ta) < 2 * tol and abs(tbs - tb) < 2 * tol
+        assert np.allclose(ellipse_intersections(s1, s2), p + shift, atol=tol / k)
+        phi = rng.uniform(0, 2 * np.pi)
+        R = np.array([[np.cos(phi), -np.sin(phi)], [np.sin(phi), np.cos(phi)]])
+        r1 = tuple(R @ e1[:2]) + (e1[2], e1[3], e1[4] + phi)
+        r2 = tuple(R @ e2[:2]) + (e2[2], e2[3], e2[4] + phi)
+        fr, tar, tbr, cr, mr, _ = ellipse_force(r1, r2, k)
+        tol = _force_tol(k, e1, e2, m)
+        assert np.allclose(fr, R @ f, atol=tol) and abs(tar - ta) < 2 * tol
+        pr = ellipse_intersections(r1, r2)
+        assert len(pr) == len(p)
+        for a in p @ R.T:
+            assert np.min(np.hypot(*(pr - a).T)) < tol / k
+
+
+def test_containment_rule():
+    k = 2.0
+    outer = (0.0, 0.0, 1.0, 0.6, 0.3)
+    inner = (0.1, 0.05, 0.3, 0.2, 1.0)
+    f, ta, tb, c, m, kind = ellipse_force(inner, outer, k)
+    assert kind == "contained"
+    d = np.array(inner[:2]) - np.array(outer[:2])
+    assert np.allclose(f, k * 2 * 0.2 * d / np.linalg.norm(d))
+    assert ta == 0.0 and tb == 0.0
+    f2, *_ = ellipse_force(outer, inner, k)
+    assert np.allclose(f2, -f)
+
+
+def test_disjoint_gives_nothing():
+    f, ta, tb, c, m, kind = ellipse_force((0, 0, 1, 0.5, 0), (2.5, 0, 1, 0.5, 0), 1.0)
+    assert kind == "disjoint" and not f.any() and ta == 0 and tb == 0
+
+
+def test_bad_input_is_rejected():
+    with pytest.raises(ValueError, match="semi-axes"):
+        ellipse_intersections((0, 0, -1, 1, 0), (0, 0, 1, 1, 0))

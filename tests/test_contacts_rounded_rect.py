@@ -1,0 +1,211 @@
+"""Rounded-rectangle contacts against shapely polygons and Minkowski differences."""
+
+import numpy as np
+import pytest
+import shapely
+from shapely.geometry import LineString, MultiPoint, Point, Polygon
+
+from proliferate.contacts import rod_force, rounded_rect_contact, rounded_rect_contact_normal
+
+
+def frame_vertices(r):
+    cx, cy, t, L, W, R = r
+    hx, hy = max(L / 2 - R, 0.0), max(W / 2 - R, 0.0)
+    u = np.array([np.cos(t), np.sin(t)])
+    v = np.array([-np.sin(t), np.cos(t)])
+    c = np.array([cx, cy])
+    return np.array([c + sx * hx * u + sy * hy * v for sx, sy in ((-1, -1), (1, -1), (1, 1), (-1, 1))])
+
+
+def frame_geometry(r):
+    v = frame_vertices(r)
+    hx, hy = max(r[3] / 2 - r[5], 0.0), max(r[4] / 2 - r[5], 0.0)
+    if hx > 0 and hy > 0:
+        return Polygon(v)
+    if hx > 0 or hy > 0:
+        return LineString([v[0], v[2]])
+    return Point(v[0])
+
+
+def random_rod(rng, kind, centre=(0.0, 0.0)):
+    a_d = {"prolate": rng.uniform(2.0, 6.0), "oblate": rng.uniform(0.25, 1.2), "round": rng.uniform(1.2, 2.0)}[kind]
+    W = np.sqrt(2 / a_d)
+    R = min(1.0, a_d / 2) * W / 2
+    g = rng.uniform(0, 1)
+    L = (1 + g) * a_d * W / 2
+    return (centre[0], centre[1], rng.uniform(0, 2 * np.pi), L, W, R)
+
+
+def random_pairs(n, seed, spread=1.0):
+    rng = np.random.default_rng(seed)
+    out = []
+    kinds = ["prolate", "oblate", "round"]
+    for _ in range(n):
+        k1, k2 = rng.choice(kinds, 2)
+        r1 = random_rod(rng, k1)
+        c2 = rng.uniform(-spread, spread, 2) * (max(r1[3], r1[4]))
+        out.append((r1, random_rod(rng, k2, centre=c2)))
+    return out
+
+
+def reference_signed_distance(r1, r2):
+    """Distance of the frames, or minus the depth of the Minkowski difference hull."""
+    a, b = frame_vertices(r1), frame_vertices(r2)
+    hull = MultiPoint([p - q for p in a for q in b]).convex_hull
+    origin = Point(0.0, 0.0)
+    if hull.geom_type == "Polygon" and hull.contains(origin):
+        return -hull.exterior.distance(origin)
+    return hull.distance(origin)
+
+
+def test_signed_distance_and_points_match_shapely():
+    n_pen = n_dis = 0
+    for r1, r2 in random_pairs(400, seed=1):
+        sd, p1, p2 = rounded_rect_contact(r1, r2)
+        n = rounded_rect_contact_normal(r1, r2)
+        ref = reference_signed_distance(r1, r2)
+        assert abs(sd - ref) < 1e-12, (r1, r2, sd, ref)
+        f1, f2 = frame_geometry(r1), frame_geometry(r2)
+        if sd > 0:
+            n_dis += 1
+            assert abs(sd - f1.distance(f2)) < 1e-12
+            assert np.hypot(*(p1 - p2)) == pytest.approx(sd, abs=1e-12)
+            assert f1.distance(Point(p1)) < 1e-12 and f2.distance(Point(p2)) < 1e-12
+        else:
+            n_pen += 1
+            # the incident point lies on its frame; the other sits |sd| deeper along n
+            assert min(f1.distance(Point(p1)), f2.distance(Point(p2))) < 1e-12
+        assert np.allclose(p1 - p2, sd * n, atol=1e-12)
+        assert abs(np.hypot(*n) - 1) < 1e-14
+    assert n_pen > 20 and n_dis > 20  # both branches exercised
+
+
+def test_outlines_touch_exactly_when_distance_below_two_radii():
+    """Against the buffered outlines (fine polygons); the band is the polygon error."""
+    res = 256
+    for r1, r2 in random_pairs(300, seed=2, spread=0.8):
+        sd, _p1, _p2 = rounded_rect_contact(r1, r2)
+        R1, R2 = r1[5], r2[5]
+        band = (R1 + R2) * (1 - np.cos(np.pi / 2 / res)) * 2
+        o1 = frame_geometry(r1).buffer(R1, quad_segs=res)
+        o2 = frame_geometry(r2).buffer(R2, quad_segs=res)
+        gap = o1.distance(o2)
+        if sd > R1 + R2:
+            assert gap == pytest.approx(sd - R1 - R2, abs=band + 1e-12)
+        elif sd < R1 + R2 - band:
+            assert o1.intersects(o2) and o1.intersection(o2).area > 0
+
+
+def test_parallel_flat_sides_use_the_midpoint_of_the_overlap():
+    rng = np.random.default_rng(3)
+    for _ in range(100):
+        kind = rng.choice(["prolate", "oblate"])
+        r1 = random_rod(rng, kind)
+        t = r1[2] + rng.choice([0.0, np.pi, np.pi / 2])  # parallel frames (any flat side)
+        other = random_rod(rng, kind)
+        u = np.array([np.cos(r1[2]), np.sin(r1[2])])
+        v = np.array([-u[1], u[0]])
+        gap = rng.uniform(0.05, 0.5)
+        hx1 = max(r1[3] / 2 - r1[5], 0)
+        hy1 = max(r1[4] / 2 - r1[5], 0)
+        hx2 = max(other[3] / 2 - other[5], 0)
+        hy2 = max(other[4] / 2 - other[5], 0)
+        turned = t not in (r1[2], r1[2] + np.pi)
+        hs, ext = (hx2, hy2) if turned else (hy2, hx2)
+        # shift along the side so that the facing sides still overlap
+        along = rng.uniform(-0.9, 0.9) * (hx1 + ext)
+        c2 = along * u + (hy1 + hs + gap) * v
+        r2 = (c2[0], c2[1], t) + other[3:]
+        sd, p1, p2 = rounded_rect_contact(r1, r2)
+        assert sd == pytest.approx(gap, abs=1e-12)
+        # overlap interval of the two facing sides, along u
+        a = frame_vertices(r1) @ u
+        b = frame_vertices(r2) @ u
+        lo, hi = max(a.min(), b.min()), min(a.max(), b.max())
+        assert p1 @ u == pytest.approx(0.5 * (lo + hi), abs=1e-12)
+        assert p2 @ u == pytest.approx(0.5 * (lo + hi), abs=1e-12)
+        # so the force has no torque about a centre it is aligned with
+        f, t1, t2, c, h = rod_force(r1, r2, 10.0)
+        if abs(along) < 1e-15 and abs(b.min() + b.max()) < 1e-12:
+            assert abs(t1) < 1e-12
+
+
+def test_parallel_penetrating_flat_sides_use_the_midpoint():
+    W, L, R = 2.0, 1.0, 0.25  # oblate frame: half-extents 0.25 x 0.75
+    r1 = (0.0, 0.0, 0.0, L, W, R)
+    r2 = (0.3, 1.4, 0.0, L, W, R)  # frames overlap by 0.1 across, shifted by 0.3 along
+    sd, p1, p2 = rounded_rect_contact(r1, r2)
+    assert sd == pytest.approx(-0.1, abs=1e-14)
+    # overlap interval along x: [0.05, 0.25] -> midpoint 0.15
+    assert p1[0] == pytest.approx(0.15) and p2[0] == pytest.approx(0.15)
+
+
+def test_swap_translation_rotation_invariance():
+    rng = np.random.default_rng(4)
+    for r1, r2 in random_pairs(200, seed=5):
+        sd, p1, p2 = rounded_rect_contact(r1, r2)
+        sds, q2, q1 = rounded_rect_contact(r2, r1)
+        assert sds == pytest.approx(sd, abs=1e-12)
+        if sd > 1e-9:  # closest points are unique (or the midpoint rule) when disjoint
+            assert np.allclose(q1, p1, atol=1e-9) and np.allclose(q2, p2, atol=1e-9)
+        shift = rng.uniform(-1e3, 1e3, 2)
+        s1 = (r1[0] + shift[0], r1[1] + shift[1]) + r1[2:]
+        s2 = (r2[0] + shift[0], r2[1] + shift[1]) + r2[2:]
+        sdt, t1, t2 = rounded_rect_contact(s1, s2)
+        assert sdt == pytest.approx(sd, abs=1e-10)
+        assert np.allclose(t1 - shift, p1, atol=1e-9)
+        phi = rng.uniform(0, 2 * np.pi)
+        Rm = np.array([[np.cos(phi), -np.sin(phi)], [np.sin(phi), np.cos(phi)]])
+        q = lambda r: tuple(Rm @ r[:2]) + (r[2] + phi,) + r[3:]
+        sdr, u1, u2 = rounded_rect_contact(q(r1), q(r2))
+        assert sdr == pytest.approx(sd, abs=1e-12)
+        if sd > 1e-9:
+            assert np.allclose(u1, Rm @ p1, atol=1e-9)
+
+
+def test_force_law_newton_and_torque_balance():
+    Y = 50.0
+    cross = lambda a, b: a[0] * b[1] - a[1] * b[0]
+    touched = 0
+    for r1, r2 in random_pairs(300, seed=6, spread=0.7):
+        f, t1, t2, c, h = rod_force(r1, r2, Y)
+        g, s2, s1, c2, h2 = rod_force(r2, r1, Y)
+        sd, _, _ = rounded_rect_contact(r1, r2)
+        R = r1[5]
+        if sd < R + r2[5]:
+            touched += 1
+            hh = R + r2[5] - sd
+            reff = R * r2[5] / (R + r2[5])
+            assert np.hypot(*f) == pytest.approx(0.5 * Y * np.sqrt(reff) * hh**1.5, rel=1e-12)
+            assert h == pytest.approx(hh)
+        else:
+            assert not f.any() and t1 == 0 and t2 == 0
+        assert np.allclose(f, -g, atol=1e-10) and t1 == pytest.approx(s1, abs=1e-10) and t2 == pytest.approx(s2, abs=1e-10)
+        total = t1 + t2 + cross(r1[:2], f) + cross(r2[:2], -f)
+        assert abs(total) < 1e-10
+    assert touched > 50
+
+
+def test_equal_radii_reduce_to_the_papers_law():
+    W = 1.0
+    R = 0.5
+    r1 = (0.0, 0.0, 0.0, 3.0, W, R)
+    r2 = (0.0, 0.9, 0.0, 3.0, W, R)
+    f, *_ = rod_force(r1, r2, 7.0)
+    # F = (Y/2) sqrt(R_c/2) (2 R_c - |delta|)^{3/2}
+    assert f[1] == pytest.approx(-(7.0 / 2) * np.sqrt(R / 2) * (2 * R - 0.9) ** 1.5, rel=1e-14)
+    assert f[0] == 0.0
+
+
+def test_daughters_of_a_spherocylinder_touch_without_force():
+    a_d = 4.0
+    W = np.sqrt(2 / a_d)
+    R = W / 2
+    L_div = a_d * W
+    for theta in np.linspace(0, np.pi, 7):
+        n = np.array([np.cos(theta), np.sin(theta)])
+        c = np.array([12.3, -4.5])
+        d1 = tuple(c + L_div / 4 * n) + (theta, L_div / 2, W, R)
+        d2 = tuple(c - L_div / 4 * n) + (theta, L_div / 2, W, R)
+        f, t1, t2, _c, h = rod_force(d1, d2, 1e4)
+        assert np.hypot(*f) < 1e-12 and abs(t1) < 1e-12
