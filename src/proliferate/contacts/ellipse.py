@@ -27,7 +27,7 @@ chord of such a configuration is below ~1e-8 of the size.
 """
 
 import numpy as np
-from numba import njit
+from .._numba import jit
 
 N_SAMPLES = 16
 _T = np.arange(N_SAMPLES) * (2.0 * np.pi / N_SAMPLES)
@@ -45,7 +45,7 @@ CONTAINED_1_IN_2 = 2
 CONTAINED_2_IN_1 = 3
 
 
-@njit(cache=True, inline="always")
+@jit(inline="always")
 def _f(t, A, B, C, D, E):
     c = np.cos(t)
     s = np.sin(t)
@@ -57,7 +57,7 @@ def _f(t, A, B, C, D, E):
     return f, df, d2f
 
 
-@njit(cache=True)
+@jit()
 def _polish_root(lo, hi, flo, fhi, A, B, C, D, E):
     """Root of f in [lo, hi] (f(lo) and f(hi) on opposite sides of 0), Newton + bisection."""
     neg_lo = flo < 0.0
@@ -72,21 +72,23 @@ def _polish_root(lo, hi, flo, fhi, A, B, C, D, E):
             lo = t
         else:
             hi = t
+        tol = 2.0 * _EPS * max(abs(t), 1.0)
         if df != 0.0:
-            tn = t - f / df
+            step = f / df
+            if abs(step) <= tol:  # converged: the Newton step is below one ulp or so
+                return t - step
+            tn = t - step
         else:
             tn = 0.5 * (lo + hi)
         if not (lo < tn < hi):
             tn = 0.5 * (lo + hi)
-        if abs(tn - t) <= 2.0 * _EPS * max(abs(t), 1.0) or hi - lo <= 2.0 * _EPS * max(
-            abs(t), 1.0
-        ):
+        if hi - lo <= tol:
             return tn
         t = tn
     return t
 
 
-@njit(cache=True)
+@jit()
 def _polish_extremum(lo, hi, dlo, dhi, A, B, C, D, E):
     """Root of f' in [lo, hi] (f'(lo), f'(hi) of opposite sign)."""
     neg_lo = dlo < 0.0
@@ -101,13 +103,17 @@ def _polish_extremum(lo, hi, dlo, dhi, A, B, C, D, E):
             lo = t
         else:
             hi = t
+        tol = 4.0 * _EPS * max(abs(t), 1.0)
         if d2f != 0.0:
-            tn = t - df / d2f
+            step = df / d2f
+            if abs(step) <= tol:
+                return t - step
+            tn = t - step
         else:
             tn = 0.5 * (lo + hi)
         if not (lo < tn < hi):
             tn = 0.5 * (lo + hi)
-        if abs(tn - t) <= 4.0 * _EPS * max(abs(t), 1.0) or hi - lo <= 4.0 * _EPS:
+        if hi - lo <= tol:
             return tn
         t = tn
     return t
@@ -119,7 +125,7 @@ def _polish_extremum(lo, hi, dlo, dhi, A, B, C, D, E):
 CLOSE_PAIR_SPAN = 0.05
 
 
-@njit(cache=True, inline="always")
+@jit(inline="always")
 def _g(te, u, A, B, C, D):
     """f(te + u) - f(te) without cancellation (difference formulas), and f'(te + u)."""
     su2 = np.sin(0.5 * u)
@@ -136,7 +142,7 @@ def _g(te, u, A, B, C, D):
     return g, dg
 
 
-@njit(cache=True)
+@jit()
 def _solve_offset(te, target, lo, hi, A, B, C, D):
     """Offset u in [lo, hi] with g(u) = target, g(lo) - target and g(hi) - target of
     opposite sign; safeguarded Newton."""
@@ -152,16 +158,23 @@ def _solve_offset(te, target, lo, hi, A, B, C, D):
             lo = u
         else:
             hi = u
-        un = u - r / dg if dg != 0.0 else 0.5 * (lo + hi)
+        tol = 2.0 * _EPS * abs(u)
+        if dg != 0.0:
+            step = r / dg
+            if abs(step) <= tol:
+                return u - step
+            un = u - step
+        else:
+            un = 0.5 * (lo + hi)
         if not (lo < un < hi):
             un = 0.5 * (lo + hi)
-        if abs(un - u) <= 2.0 * _EPS * abs(u) or hi - lo <= 2.0 * _EPS * abs(u):
+        if hi - lo <= tol:
             return un
         u = un
     return u
 
 
-@njit(cache=True)
+@jit()
 def chord_midangle(ta, tb, A, B, C, D, E):
     """Mid-angle and half-span of the chord from root ``ta`` to the next root ``tb``.
 
@@ -187,7 +200,7 @@ def chord_midangle(ta, tb, A, B, C, D, E):
     return te + 0.5 * (um + up), 0.5 * (up - um)
 
 
-@njit(cache=True)
+@jit()
 def circle_frame_coefficients(x1, y1, c1, s1, a1, b1, x2, y2, c2, s2, a2, b2):
     """Coefficients (A, B, C, D, E), error bound of f, and the centre of 2 in circle frame.
 
@@ -220,7 +233,7 @@ def circle_frame_coefficients(x1, y1, c1, s1, a1, b1, x2, y2, c2, s2, a2, b2):
     return A, B, C, D, E, err, qx, qy
 
 
-@njit(cache=True)
+@jit()
 def circle_frame_roots(A, B, C, D, E, err, roots, entering):
     """Roots of f on [0, 2pi), sorted, into ``roots``; ``entering[k]`` is True where the
     outline of ellipse 1 enters ellipse 2 (f turns negative).  Returns the count (0, 2, 4)
@@ -302,7 +315,7 @@ def circle_frame_roots(A, B, C, D, E, err, roots, entering):
     return n, all_neg
 
 
-@njit(cache=True)
+@jit()
 def ellipse_pair_geometry(x1, y1, c1, s1, a1, b1, x2, y2, c2, s2, a2, b2, roots, entering):
     """Classify the pair and find the intersection angles on ellipse 1.
 
@@ -327,7 +340,7 @@ def ellipse_pair_geometry(x1, y1, c1, s1, a1, b1, x2, y2, c2, s2, a2, b2, roots,
     return kind, n, A, B, C, D, E
 
 
-@njit(cache=True, inline="always")
+@jit(inline="always")
 def circle_to_world_offset(c1, s1, a1, b1, u, v):
     """Vector (u, v) of ellipse 1's circle frame, mapped to the world (no translation)."""
     ex = a1 * u
@@ -335,7 +348,7 @@ def circle_to_world_offset(c1, s1, a1, b1, u, v):
     return c1 * ex - s1 * ey, s1 * ex + c1 * ey
 
 
-@njit(cache=True)
+@jit()
 def _intersections_kernel(x1, y1, t1, a1, b1, x2, y2, t2, a2, b2):
     roots = np.empty(6)
     entering = np.empty(6, dtype=np.bool_)

@@ -26,7 +26,7 @@ of centres (``+n_1`` when the centres coincide), no torque; the engine counts it
 """
 
 import numpy as np
-from numba import njit
+from .._numba import jit
 
 from .ellipse import (
     CONTAINED_1_IN_2,
@@ -40,7 +40,7 @@ from .ellipse import (
 from .rounded_rect import frame_contact, frame_half_extents
 
 
-@njit(cache=True)
+@jit()
 def rod_pair_force(x1, y1, c1, s1, hx1, hy1, rc1, x2, y2, c2, s2, hx2, hy2, rc2, stiffness):
     """Hertzian repulsion between two rounded rectangles given by their inner frames."""
     sd, p1x, p1y, p2x, p2y, nx, ny = frame_contact(
@@ -60,7 +60,7 @@ def rod_pair_force(x1, y1, c1, s1, hx1, hy1, rc1, x2, y2, c2, s2, hx2, hy2, rc2,
     return fx, fy, tau1, tau2, cx, cy, h
 
 
-@njit(cache=True)
+@jit()
 def ellipse_pair_force(x1, y1, c1, s1, a1, b1, x2, y2, c2, s2, a2, b2, stiffness, roots, entering):
     """Chord-law repulsion between two ellipses; ``roots``/``entering`` are scratch (6,).
 

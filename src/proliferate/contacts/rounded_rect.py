@@ -26,7 +26,7 @@ on 1), so that ``p1 - p2 = signed_distance * normal``.
 """
 
 import numpy as np
-from numba import njit
+from .._numba import jit
 
 # Two candidate contacts whose distances differ by less than this (relative to the
 # particle size) are the same contact: flat sides within ~1e-10 rad of parallel.
@@ -36,7 +36,7 @@ TIE_TOLERANCE = 1e-10
 PARALLEL_TOLERANCE = 1e-10
 
 
-@njit(cache=True, inline="always")
+@jit(inline="always")
 def _clamp(v, h):
     if v > h:
         return h
@@ -45,12 +45,12 @@ def _clamp(v, h):
     return v
 
 
-@njit(cache=True, inline="always")
+@jit(inline="always")
 def _sgn(v):
     return 1.0 if v >= 0.0 else -1.0
 
 
-@njit(cache=True, inline="always")
+@jit(inline="always")
 def _candidate(k, hxa, hya, dx, dy, c, s, hxb, hyb):
     """Vertex candidate ``k`` in frame A's coordinates (B at ``(dx, dy)``, axes ``(c, s)``).
 
@@ -81,7 +81,7 @@ def _candidate(k, hxa, hya, dx, dy, c, s, hxb, hyb):
     return ex * ex + ey * ey, ax, ay, bx, by
 
 
-@njit(cache=True, inline="always")
+@jit(inline="always")
 def _incident_point(n_x, n_y, depth_axis_ext, ox, oy, oc, os_, ohx, ohy):
     """Deepest point of the incident frame along ``-n`` (reference frame coordinates).
 
@@ -118,7 +118,7 @@ def _incident_point(n_x, n_y, depth_axis_ext, ox, oy, oc, os_, ohx, ohy):
     return px + (tm - tp) * tx, py + (tm - tp) * ty
 
 
-@njit(cache=True)
+@jit()
 def frame_contact(x1, y1, c1, s1, hx1, hy1, x2, y2, c2, s2, hx2, hy2):
     """Contact between two inner frames.
 
@@ -245,7 +245,7 @@ def frame_contact(x1, y1, c1, s1, hx1, hy1, x2, y2, c2, s2, hx2, hy2):
     return sd, P1x, P1y, P2x, P2y, Nx, Ny
 
 
-@njit(cache=True, inline="always")
+@jit(inline="always")
 def frame_half_extents(length, width, corner_radius):
     """Half-extents of the inner frame (clipped at zero against rounding)."""
     hx = 0.5 * length - corner_radius

@@ -1,0 +1,39 @@
+"""One place for the project's numba policy.
+
+* float64 everywhere, no ``fastmath`` (it silently disables NaN checks).
+* On-disk caching, keyed by a hash of the package's source files: numba only checks the
+  timestamp of a kernel's own file, so a change in a helper in another module would
+  otherwise leave a stale compiled kernel.  Any source edit selects a fresh cache dir.
+* ``PROLIFERATE_NUMBA_CACHE=0`` turns caching off; ``NUMBA_CACHE_DIR`` moves it.
+"""
+
+import hashlib
+import os
+import pathlib
+
+import numba
+
+_PACKAGE = pathlib.Path(__file__).resolve().parent
+
+
+def source_hash():
+    """Short hash of every .py file of the package (names and contents)."""
+    h = hashlib.sha256()
+    for path in sorted(_PACKAGE.rglob("*.py")):
+        h.update(path.relative_to(_PACKAGE).as_posix().encode())
+        h.update(path.read_bytes())
+    return h.hexdigest()[:16]
+
+
+CACHE = os.environ.get("PROLIFERATE_NUMBA_CACHE", "1") != "0"
+if CACHE:
+    _base = os.environ.get("NUMBA_CACHE_DIR") or os.path.join(
+        os.path.expanduser("~"), ".cache", "proliferate", "numba"
+    )
+    numba.config.CACHE_DIR = os.path.join(_base, source_hash())
+
+
+def jit(*args, **kwargs):
+    """``numba.njit`` with the project's cache policy."""
+    kwargs.setdefault("cache", CACHE)
+    return numba.njit(*args, **kwargs)

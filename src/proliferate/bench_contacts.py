@@ -1,0 +1,112 @@
+"""Nanoseconds per pair for each contact kernel, measured inside numba on one thread.
+
+Pairs are drawn like the neighbour candidates the engine sees: particles of a growing
+population (``g`` uniform) placed at random relative orientations, with centre
+distances spread so that about 60% overlap by up to a few percent of the width and the
+rest are near misses inside the bounding-circle cutoff.
+"""
+
+import json
+import time
+
+import numpy as np
+from ._numba import jit
+
+from .contacts.forces import ellipse_pair_force, rod_pair_force
+from .contacts.rounded_rect import frame_half_extents
+from .shapes import rod_corner_radius, width_from_aspect
+
+
+def _pairs(n, a_d, seed, shape):
+    rng = np.random.default_rng(seed)
+    W = width_from_aspect(a_d)
+    g = rng.uniform(0, 1, (2, n))
+    L = (1 + g) * a_d * W / 2
+    th = rng.uniform(0, 2 * np.pi, (2, n))
+    # centre distance: between 0.6 and 1.1 of the sum of "radii" along the line
+    phi = rng.uniform(0, 2 * np.pi, n)
+    reach = 0.25 * (L[0] + L[1] + 2 * W) / 2
+    d = reach * rng.uniform(0.6, 1.15, n)
+    x = np.zeros((2, n))
+    y = np.zeros((2, n))
+    x[1] = d * np.cos(phi)
+    y[1] = d * np.sin(phi)
+    return W, L, th, x, y
+
+
+@jit()
+def _run_rods(x, y, c, s, hx, hy, rc, stiffness):
+    acc = 0.0
+    n = x.shape[1]
+    for k in range(n):
+        fx, fy, t1, t2, cx, cy, h = rod_pair_force(
+            x[0, k], y[0, k], c[0, k], s[0, k], hx[0, k], hy[0, k], rc,
+            x[1, k], y[1, k], c[1, k], s[1, k], hx[1, k], hy[1, k], rc, stiffness,
+        )
+        acc += fx + t1
+    return acc
+
+
+@jit()
+def _run_ellipses(x, y, c, s, a, b, stiffness):
+    roots = np.empty(6)
+    entering = np.empty(6, dtype=np.bool_)
+    acc = 0.0
+    n = x.shape[1]
+    touching = 0
+    for k in range(n):
+        out = ellipse_pair_force(
+            x[0, k], y[0, k], c[0, k], s[0, k], a[0, k], b[0, k],
+            x[1, k], y[1, k], c[1, k], s[1, k], a[1, k], b[1, k], stiffness, roots, entering,
+        )
+        acc += out[0] + out[2]
+        touching += out[7] != 0
+    return acc, touching
+
+
+def _time(fn, *args, repeat=5):
+    fn(*args)  # compile / warm
+    best = np.inf
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        fn(*args)
+        best = min(best, time.perf_counter() - t0)
+    return best
+
+
+def bench_contacts(n_pairs=200_000, seed=0):
+    """Return a list of result dicts, one per kernel and shape family."""
+    results = []
+    for label, a_d in (("spherocylinder", 4.0), ("rounded_rectangle", 0.75), ("rounded_rectangle", 1.5)):
+        W, L, th, x, y = _pairs(n_pairs, a_d, seed, "rod")
+        rc = rod_corner_radius(a_d, W)
+        hx = np.maximum(L / 2 - rc, 0.0)
+        hy = np.full_like(L, max(W / 2 - rc, 0.0))
+        c, s = np.cos(th), np.sin(th)
+        sec = _time(_run_rods, x, y, c, s, hx, hy, rc, 1000.0)
+        results.append({"kernel": label, "a_d": a_d, "ns_per_pair": 1e9 * sec / n_pairs, "pairs": n_pairs})
+    for a_d in (0.5, 1.5, 4.0):
+        W, L, th, x, y = _pairs(n_pairs, a_d, seed, "ellipse")
+        c, s = np.cos(th), np.sin(th)
+        a = L / 2
+        b = np.full_like(L, W / 2)
+        _run_ellipses(x, y, c, s, a, b, 1.0)
+        sec = _time(lambda *args: _run_ellipses(*args), x, y, c, s, a, b, 1.0)
+        _acc, touching = _run_ellipses(x, y, c, s, a, b, 1.0)
+        results.append({
+            "kernel": "ellipse", "a_d": a_d, "ns_per_pair": 1e9 * sec / n_pairs,
+            "pairs": n_pairs, "touching_fraction": touching / n_pairs,
+        })
+    return results
+
+
+def main(n_pairs=200_000):
+    import numba
+
+    numba.set_num_threads(1)
+    for r in bench_contacts(n_pairs):
+        print(json.dumps(r))
+
+
+if __name__ == "__main__":
+    main()
