@@ -61,7 +61,7 @@ def reference_signed_distance(r1, r2):
 def test_signed_distance_and_points_match_shapely():
     n_pen = n_dis = 0
     for r1, r2 in random_pairs(400, seed=1):
-        sd, p1, p2 = rounded_rect_contact(r1, r2)
+        sd, p1, p2 = rounded_rect_contact(r1, r2, rule="closest")
         n = rounded_rect_contact_normal(r1, r2)
         ref = reference_signed_distance(r1, r2)
         assert abs(sd - ref) < 1e-12, (r1, r2, sd, ref)
@@ -118,6 +118,7 @@ def test_parallel_flat_sides_use_the_midpoint_of_the_overlap():
         r2 = (c2[0], c2[1], t) + other[3:]
         sd, p1, p2 = rounded_rect_contact(r1, r2)
         assert sd == pytest.approx(gap, abs=1e-12)
+        assert np.allclose(rounded_rect_contact(r1, r2, rule="closest")[1], p1, atol=1e-12)
         # overlap interval of the two facing sides, along u
         a = frame_vertices(r1) @ u
         b = frame_vertices(r2) @ u
@@ -145,6 +146,7 @@ def test_swap_translation_rotation_invariance():
     for r1, r2 in random_pairs(200, seed=5):
         sd, p1, p2 = rounded_rect_contact(r1, r2)
         sds, q2, q1 = rounded_rect_contact(r2, r1)
+        assert np.allclose(np.cross(p1 - p2, rounded_rect_contact_normal(r1, r2)), 0, atol=1e-12)
         assert sds == pytest.approx(sd, abs=1e-12)
         if sd > 1e-9:  # closest points are unique (or the midpoint rule) when disjoint
             assert np.allclose(q1, p1, atol=1e-9) and np.allclose(q2, p2, atol=1e-9)
@@ -209,3 +211,50 @@ def test_daughters_of_a_spherocylinder_touch_without_force():
         d2 = tuple(c - L_div / 4 * n) + (theta, L_div / 2, W, R)
         f, t1, t2, _c, h = rod_force(d1, d2, 1e4)
         assert np.hypot(*f) < 1e-12 and abs(t1) < 1e-12
+
+
+def test_load_centroid_equals_closest_points_for_clear_point_contacts():
+    """Away from parallel sides the two rules agree (contacts well inside the reach)."""
+    agree = 0
+    for r1, r2 in random_pairs(400, seed=8, spread=0.8):
+        sd, p1, p2 = rounded_rect_contact(r1, r2, rule="closest")
+        if not (0 < sd < r1[5] + r2[5]):
+            continue
+        n = rounded_rect_contact_normal(r1, r2)
+        # angle between the two frames' facing directions: skip near-parallel sides
+        dt = (r1[2] - r2[2]) % (np.pi / 2)
+        if min(dt, np.pi / 2 - dt) < 0.3:
+            continue
+        sdc, c1, c2 = rounded_rect_contact(r1, r2)
+        assert sdc == sd
+        # the centroid stays within the short overlap stretch around the closest point
+        reach = r1[5] + r2[5]
+        assert np.hypot(*(c1 - p1)) <= (reach - sd) / np.tan(0.3) + 1e-12
+        agree += 1
+    assert agree > 30
+
+
+def test_load_centroid_torque_is_continuous_through_parallel():
+    """Two prolate rods side by side, rotated by a small angle: with the closest-point
+    rule the torque jumps to a finite value for any angle; the centroid rule gives a
+    torque that vanishes linearly with the angle."""
+    a_d = 4.0
+    W = np.sqrt(2 / a_d)
+    R = W / 2
+    L = 1.5 * a_d * W / 2
+    r1 = (0.0, 0.0, 0.0, L, W, R)
+    torques = {}
+    for rule in ("closest", "load_centroid"):
+        out = []
+        for eps in (1e-9, 1e-7, 1e-6):
+            r2 = (0.0, W * 0.97, eps, L, W, R)
+            _f, t1, _t2, _c, _h = rod_force(r1, r2, 100.0, rule=rule)
+            out.append(t1)
+        torques[rule] = out
+    closest, centroid = torques["closest"], torques["load_centroid"]
+    assert abs(closest[0]) > 1e-3  # the chattering torque: finite at 1e-9 rad
+    assert abs(closest[0]) == pytest.approx(abs(closest[2]), rel=1e-3)  # no decay with the angle
+    # linear in the angle (to first order; the overlap itself changes by ~l * angle)
+    assert centroid[1] / centroid[0] == pytest.approx(1e2, rel=1e-3)
+    assert centroid[2] / centroid[1] == pytest.approx(10, rel=1e-3)
+    assert abs(centroid[2]) < 1e-3 * abs(closest[2])

@@ -11,7 +11,10 @@ Rods (Hertz)::
     F = (Y/2) sqrt(R_eff) (R_c1 + R_c2 - |delta|)^{3/2} delta/|delta|,
     R_eff = R_c1 R_c2 / (R_c1 + R_c2)  (= R_c/2 for equal radii, the paper's law)
 
-applied at the midpoint of the two frame contact points.
+applied at the midpoint of the two frame contact points.  Where along near-parallel
+facing sides those points sit is the contact-point rule: ``load_centroid`` (default,
+ours) uses the centroid of the overlap depth, ``closest`` the closest points (midpoint
+for exactly parallel sides); see ``rounded_rect.frame_contact``.
 
 Ellipses (chord law): for each chord from an outline point where ellipse 1 enters
 ellipse 2 to the next point where it leaves (counter-clockwise along ellipse 1), a force
@@ -37,14 +40,18 @@ from .ellipse import (
     circle_to_world_offset,
     ellipse_pair_geometry,
 )
-from .rounded_rect import frame_contact, frame_half_extents
+from .rounded_rect import contact_reach, frame_contact, frame_half_extents
 
 
 @jit()
-def rod_pair_force(x1, y1, c1, s1, hx1, hy1, rc1, x2, y2, c2, s2, hx2, hy2, rc2, stiffness):
-    """Hertzian repulsion between two rounded rectangles given by their inner frames."""
+def rod_pair_force(x1, y1, c1, s1, hx1, hy1, rc1, x2, y2, c2, s2, hx2, hy2, rc2, stiffness, centroid):
+    """Hertzian repulsion between two rounded rectangles given by their inner frames.
+
+    The magnitude and direction follow from the closest points; ``centroid`` selects
+    where the force acts along near-parallel facing sides (see ``frame_contact``)."""
+    reach = rc1 + rc2 if centroid else 0.0
     sd, p1x, p1y, p2x, p2y, nx, ny = frame_contact(
-        x1, y1, c1, s1, hx1, hy1, x2, y2, c2, s2, hx2, hy2
+        x1, y1, c1, s1, hx1, hy1, x2, y2, c2, s2, hx2, hy2, reach
     )
     h = rc1 + rc2 - sd
     if h <= 0.0:
@@ -119,7 +126,7 @@ def ellipse_pair_force(x1, y1, c1, s1, a1, b1, x2, y2, c2, s2, a2, b2, stiffness
     return fx, fy, tau1, tau2, x1 + mxs / nchords, y1 + mys / nchords, total, kind, n
 
 
-def rod_force(r1, r2, stiffness):
+def rod_force(r1, r2, stiffness, rule="load_centroid"):
     """Force on rod 1 from rod 2, ``r = (cx, cy, theta, L, W, R_c)``.
 
     Returns ``(force (2,), torque1, torque2, contact_point (2,), overlap)``.
@@ -131,6 +138,7 @@ def rod_force(r1, r2, stiffness):
     fx, fy, ta, tb, cx, cy, h = rod_pair_force(
         x1, y1, np.cos(t1), np.sin(t1), hx1, hy1, R1,
         x2, y2, np.cos(t2), np.sin(t2), hx2, hy2, R2, float(stiffness),
+        contact_reach(rule, R1, R2) > 0.0,
     )
     return np.array([fx, fy]), ta, tb, np.array([cx, cy]), h
 

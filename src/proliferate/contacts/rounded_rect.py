@@ -28,9 +28,9 @@ on 1), so that ``p1 - p2 = signed_distance * normal``.
 import numpy as np
 from .._numba import jit
 
-# Two candidate contacts whose distances differ by less than this (relative to the
-# particle size) are the same contact: flat sides within ~1e-10 rad of parallel.
-TIE_TOLERANCE = 1e-10
+# Gaps between facing sides that differ by less than this (relative to the particle
+# size) count as equal in the closest-point rule: flat sides parallel to rounding.
+TIE_TOLERANCE = 1e-13
 # |cos| of the angle between an incident edge and the reference-face normal below which
 # the edge counts as lying flat on the face (penetration case).
 PARALLEL_TOLERANCE = 1e-10
@@ -118,12 +118,98 @@ def _incident_point(n_x, n_y, depth_axis_ext, ox, oy, oc, os_, ohx, ohy):
     return px + (tm - tp) * tx, py + (tm - tp) * ty
 
 
+@jit(inline="always")
+def _facing_edge(hx, hy, ox, oy, c, s, nx, ny):
+    """Side of a frame (centre (ox, oy), axes (c, s)) facing along +n: centre, unit
+    direction and half-length.  A degenerate side (a point) has half-length 0."""
+    nu = nx * c + ny * s
+    nv = -nx * s + ny * c
+    if abs(nv) >= abs(nu):
+        sg = _sgn(nv)
+        return ox - sg * hy * s, oy + sg * hy * c, c, s, hx
+    sg = _sgn(nu)
+    return ox + sg * hx * c, oy + sg * hx * s, -s, c, hy
+
+
+@jit(inline="always")
+def _edge_interval(ex, ey, ux, uy, h, tx, ty):
+    tc = ex * tx + ey * ty
+    ut = ux * tx + uy * ty
+    return tc - abs(ut) * h, tc + abs(ut) * h, tc, ut
+
+
+@jit(inline="always")
+def _edge_at(ex, ey, ux, uy, h, tc, ut, tau):
+    """Point of an edge whose tangent coordinate is tau (the centre for a point edge)."""
+    if h <= 0.0 or ut == 0.0:
+        return ex, ey
+    sig = (tau - tc) / ut
+    return ex + sig * ux, ey + sig * uy
+
+
 @jit()
-def frame_contact(x1, y1, c1, s1, hx1, hy1, x2, y2, c2, s2, hx2, hy2):
+def _along_facing_sides(hx1, hy1, dx, dy, c, s, hx2, hy2, nx, ny, ax, ay, bx, by, d, reach, tol):
+    """Contact points on the facing sides of two disjoint frames (frame-1 coordinates).
+
+    Along the tangent ``t`` of the contact normal ``n`` the gap between the facing sides
+    is linear.  With ``reach > 0`` the contact sits at the centroid of the overlap depth
+    ``reach - gap`` over the stretch where it is positive: the midpoint for parallel
+    sides, the closest points for a clear point contact, and continuous in between, so a
+    near-parallel pair gets a torque proportional to its angle instead of one that flips
+    sign with it.  With ``reach <= 0`` it is the midpoint of the stretch where the gap is
+    within ``tol`` of its minimum (the plain closest-point rule).  ``(ax, ay)``, ``(bx, by)``
+    are the closest points, the fallback.
+    """
+    tx = -ny
+    ty = nx
+    # side of frame 1 facing frame 2 (along -n), side of frame 2 facing frame 1 (along +n)
+    e1x, e1y, u1x, u1y, h1 = _facing_edge(hx1, hy1, 0.0, 0.0, 1.0, 0.0, -nx, -ny)
+    e2x, e2y, u2x, u2y, h2 = _facing_edge(hx2, hy2, dx, dy, c, s, nx, ny)
+    lo1, hi1, tc1, ut1 = _edge_interval(e1x, e1y, u1x, u1y, h1, tx, ty)
+    lo2, hi2, tc2, ut2 = _edge_interval(e2x, e2y, u2x, u2y, h2, tx, ty)
+    lo = max(lo1, lo2)
+    hi = min(hi1, hi2)
+    if not (hi > lo):
+        return ax, ay, bx, by
+    # gap(tau) = (p1(tau) - p2(tau)) . n, linear on [lo, hi]
+    p1x, p1y = _edge_at(e1x, e1y, u1x, u1y, h1, tc1, ut1, lo)
+    p2x, p2y = _edge_at(e2x, e2y, u2x, u2y, h2, tc2, ut2, lo)
+    glo = (p1x - p2x) * nx + (p1y - p2y) * ny
+    p1x, p1y = _edge_at(e1x, e1y, u1x, u1y, h1, tc1, ut1, hi)
+    p2x, p2y = _edge_at(e2x, e2y, u2x, u2y, h2, tc2, ut2, hi)
+    ghi = (p1x - p2x) * nx + (p1y - p2y) * ny
+    level = reach if reach > 0.0 else d + tol
+    wlo = level - glo  # weights: overlap depth (centroid rule) or membership (closest rule)
+    whi = level - ghi
+    if wlo <= 0.0 and whi <= 0.0:
+        return ax, ay, bx, by
+    # clip the stretch to where the weight is positive
+    if wlo < 0.0:
+        lo = lo + (hi - lo) * (-wlo) / (whi - wlo)
+        wlo = 0.0
+    elif whi < 0.0:
+        hi = hi - (hi - lo) * (-whi) / (wlo - whi)
+        whi = 0.0
+    if reach > 0.0:
+        tau = lo + (hi - lo) * (wlo + 2.0 * whi) / (3.0 * (wlo + whi))  # trapezoid centroid
+    else:
+        tau = 0.5 * (lo + hi)
+    p1x, p1y = _edge_at(e1x, e1y, u1x, u1y, h1, tc1, ut1, tau)
+    p2x, p2y = _edge_at(e2x, e2y, u2x, u2y, h2, tc2, ut2, tau)
+    return p1x, p1y, p2x, p2y
+
+
+@jit()
+def frame_contact(x1, y1, c1, s1, hx1, hy1, x2, y2, c2, s2, hx2, hy2, reach):
     """Contact between two inner frames.
 
     Frame i: centre ``(xi, yi)``, axis ``(ci, si) = (cos theta_i, sin theta_i)``,
     half-extents ``hxi`` along the axis and ``hyi`` across it (either may be zero).
+
+    ``reach`` is the sum of the two outline radii (``R_c1 + R_c2``): for disjoint frames
+    the contact points sit at the centroid of the overlap depth ``reach - gap`` along the
+    facing sides (see :func:`_along_facing_sides`); ``reach <= 0`` selects the plain
+    closest points (midpoint of the overlap interval for parallel flat sides).
 
     Returns ``(signed_distance, p1x, p1y, p2x, p2y, nx, ny)`` in world coordinates.
     """
@@ -211,28 +297,9 @@ def frame_contact(x1, y1, c1, s1, hx1, hy1, x2, y2, c2, s2, hx2, hy2):
                 nlx, nly = -_sgn(dub) * c, -_sgn(dub) * s
             else:
                 nlx, nly = _sgn(dvb) * s, -_sgn(dvb) * c
-        # The closest pairs form a segment along the tangent; take its midpoint.
-        tx = -nly
-        ty = nlx
-        tol = TIE_TOLERANCE * scale
-        tmin = np.inf
-        tmax = -np.inf
-        lo_ax = lo_ay = lo_bx = lo_by = 0.0
-        hi_ax = hi_ay = hi_bx = hi_by = 0.0
-        for k in range(8):
-            d2k, axk, ayk, bxk, byk = _candidate(k, hx1, hy1, dx, dy, c, s, hx2, hy2)
-            if np.sqrt(d2k) <= d + tol:
-                tk = axk * tx + ayk * ty
-                if tk < tmin:
-                    tmin = tk
-                    lo_ax, lo_ay, lo_bx, lo_by = axk, ayk, bxk, byk
-                if tk > tmax:
-                    tmax = tk
-                    hi_ax, hi_ay, hi_bx, hi_by = axk, ayk, bxk, byk
-        p1x = 0.5 * (lo_ax + hi_ax)
-        p1y = 0.5 * (lo_ay + hi_ay)
-        p2x = 0.5 * (lo_bx + hi_bx)
-        p2y = 0.5 * (lo_by + hi_by)
+        p1x, p1y, p2x, p2y = _along_facing_sides(
+            hx1, hy1, dx, dy, c, s, hx2, hy2, nlx, nly, ax, ay, bx, by, d, reach, TIE_TOLERANCE * scale
+        )
         sd = d
 
     # frame-1 coordinates -> world
@@ -253,29 +320,43 @@ def frame_half_extents(length, width, corner_radius):
     return max(hx, 0.0), max(hy, 0.0)
 
 
-def rounded_rect_contact(r1, r2):
+CONTACT_POINT_RULES = ("load_centroid", "closest")
+
+
+def rounded_rect_contact(r1, r2, rule="load_centroid"):
     """Contact of two rounded rectangles ``r = (cx, cy, theta, L, W, R_c)``.
 
     Returns ``(signed_distance, p1, p2)``: the distance between the inner frames (minus
     the penetration depth when they intersect) and the contact points on frame 1 and
-    frame 2 that the force uses.  ``p1 - p2 = signed_distance * normal`` with
-    ``normal`` pointing from 2 to 1; see :func:`rounded_rect_contact_normal`.
+    frame 2 that the force uses.  ``p1 - p2`` is parallel to the normal (from 2 to 1,
+    :func:`rounded_rect_contact_normal`); with ``rule="closest"`` (or whenever the
+    contact is a clear point contact) ``p1 - p2 = signed_distance * normal``.
+    ``rule="load_centroid"`` places the points at the centroid of the overlap depth along
+    near-parallel facing sides (the midpoint for exactly parallel ones).
     """
-    sd, p1x, p1y, p2x, p2y, _, _ = _contact_tuple(r1, r2)
+    sd, p1x, p1y, p2x, p2y, _, _ = _contact_tuple(r1, r2, rule)
     return sd, np.array([p1x, p1y]), np.array([p2x, p2y])
 
 
 def rounded_rect_contact_normal(r1, r2):
     """Unit normal from frame 2 to frame 1 (direction of the force on 1)."""
-    out = _contact_tuple(r1, r2)
+    out = _contact_tuple(r1, r2, "closest")
     return np.array([out[5], out[6]])
 
 
-def _contact_tuple(r1, r2):
+def contact_reach(rule, rc1, rc2):
+    """The ``reach`` argument of :func:`frame_contact` for a contact-point rule."""
+    if rule not in CONTACT_POINT_RULES:
+        raise ValueError(f"contact point rule {rule!r}; allowed: {', '.join(CONTACT_POINT_RULES)}")
+    return rc1 + rc2 if rule == "load_centroid" else 0.0
+
+
+def _contact_tuple(r1, r2, rule):
     x1, y1, t1, L1, W1, R1 = (float(v) for v in r1)
     x2, y2, t2, L2, W2, R2 = (float(v) for v in r2)
     hx1, hy1 = frame_half_extents(L1, W1, R1)
     hx2, hy2 = frame_half_extents(L2, W2, R2)
     return frame_contact(
-        x1, y1, np.cos(t1), np.sin(t1), hx1, hy1, x2, y2, np.cos(t2), np.sin(t2), hx2, hy2
+        x1, y1, np.cos(t1), np.sin(t1), hx1, hy1, x2, y2, np.cos(t2), np.sin(t2), hx2, hy2,
+        contact_reach(rule, R1, R2),
     )

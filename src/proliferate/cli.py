@@ -1,0 +1,112 @@
+"""Command line: ``proliferate simulate | bench | bench-contacts | params``."""
+
+import argparse
+import json
+import logging
+import sys
+
+from .config import ConfigError, help_table, load_yaml, parse_set, validate
+
+
+def _simulate(args):
+    from .engine import SimulationError, simulate
+
+    cfg = load_yaml(args.config) if args.config else {}
+    for key, value in (("shape", args.shape), ("aspect", args.aspect), ("geometry", args.geometry),
+                       ("seed", args.seed), ("t_end", args.t_end), ("threads", args.threads)):
+        if value is not None:
+            cfg[key] = value
+    cfg.update(parse_set(args.set))
+    cfg = validate(cfg)
+    try:
+        simulate(cfg, args.out, restart=args.restart)
+    except SimulationError as err:
+        print(f"proliferate: simulation stopped: {err}", file=sys.stderr)
+        return 3
+    return 0
+
+
+def _bench(args):
+    from .bench import bench_engine
+
+    cfg = load_yaml(args.config) if args.config else {}
+    cfg.update(parse_set(args.set))
+    result = bench_engine(args.shape, args.aspect, args.particles, args.steps, threads=args.threads,
+                          packing=args.packing, seed=args.seed, cfg=cfg)
+    print(json.dumps(result))
+    return 0
+
+
+def _bench_contacts(args):
+    import numba
+
+    from .bench_contacts import bench_contacts
+
+    numba.set_num_threads(1)
+    for r in bench_contacts(args.pairs):
+        print(json.dumps(r))
+    return 0
+
+
+def _params(args):
+    print(help_table())
+    return 0
+
+
+def build_parser():
+    p = argparse.ArgumentParser(prog="proliferate", description=__doc__)
+    p.add_argument("-q", "--quiet", action="store_true", help="only warnings and errors")
+    sub = p.add_subparsers(dest="command", required=True)
+
+    s = sub.add_parser(
+        "simulate",
+        help="run one simulation and write a netCDF trajectory",
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+        epilog="config keys (set with --config FILE.yaml or --set key=value):\n" + help_table(),
+    )
+    s.add_argument("--shape", choices=("rod", "ellipse"))
+    s.add_argument("--aspect", type=float, help="division aspect ratio a_d")
+    s.add_argument("--geometry", choices=("channel", "disk"))
+    s.add_argument("--seed", type=int)
+    s.add_argument("--t-end", type=float, dest="t_end", help="simulated time [1/<gamma>]")
+    s.add_argument("--threads", type=int, help="numba threads (0: all cores)")
+    s.add_argument("--out", required=True, help="output trajectory FILE.nc")
+    s.add_argument("--config", help="YAML file of config keys")
+    s.add_argument("--set", action="append", metavar="KEY=VALUE", help="override a config key (repeatable)")
+    s.add_argument("--restart", action="store_true", help="discard checkpoints and an existing output")
+    s.set_defaults(func=_simulate)
+
+    b = sub.add_parser("bench", help="particle-steps per second on a dense periodic box (prints JSON)")
+    b.add_argument("--shape", choices=("rod", "ellipse"), default="rod")
+    b.add_argument("--aspect", type=float, default=4.0)
+    b.add_argument("--particles", type=int, default=10_000)
+    b.add_argument("--steps", type=int, default=50)
+    b.add_argument("--packing", type=float, default=0.92, help="target area fraction")
+    b.add_argument("--threads", type=int, default=0)
+    b.add_argument("--seed", type=int, default=0)
+    b.add_argument("--config", help="YAML file of config keys (stiffness, step control)")
+    b.add_argument("--set", action="append", metavar="KEY=VALUE")
+    b.set_defaults(func=_bench)
+
+    c = sub.add_parser("bench-contacts", help="nanoseconds per pair of each contact kernel (prints JSON lines)")
+    c.add_argument("--pairs", type=int, default=200_000)
+    c.set_defaults(func=_bench_contacts)
+
+    q = sub.add_parser("params", help="list every config key with its default and meaning")
+    q.set_defaults(func=_params)
+    return p
+
+
+def main(argv=None):
+    args = build_parser().parse_args(argv)
+    logging.basicConfig(level=logging.WARNING if args.quiet else logging.INFO,
+                        format="%(asctime)s %(name)s %(levelname)s %(message)s", stream=sys.stderr)
+    try:
+        return args.func(args)
+    except ConfigError as err:
+        print(f"proliferate: {err}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":
+    sys.exit(main())

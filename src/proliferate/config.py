@@ -1,0 +1,202 @@
+"""Simulation parameters: one table that gives defaults, validation, ``--help`` and docs.
+
+Every key is flat (``channel_width``, not ``channel: {width: ...}``) so that it can be
+set from the command line as ``--set channel_width=40`` and from YAML alike.  Units are
+the model's reduced units (MODEL.md): length with a rod's birth area equal to 1, time in
+mean growth times ``1/<gamma>``, friction per unit area ``zeta``.
+"""
+
+import dataclasses
+import json
+import os
+
+import yaml
+
+
+class ConfigError(ValueError):
+    """A configuration key or value that is not allowed; the message names both."""
+
+
+@dataclasses.dataclass(frozen=True)
+class Param:
+    default: object
+    kind: type
+    help: str
+    unit: str = "1"
+    choices: tuple = ()
+    minimum: float | None = None
+    maximum: float | None = None
+    exclusive_minimum: bool = False
+    ours: bool = False  # a modelling choice the paper leaves open (MODEL.md "(ours)")
+
+
+P = Param
+PARAMETERS = {
+    # what is simulated
+    "shape": P("rod", str, "particle shape: rounded rectangle or ellipse", choices=("rod", "ellipse")),
+    "aspect": P(2.0, float, "division aspect ratio a_d (length/width at division)", minimum=0.1, maximum=20.0),
+    "geometry": P("channel", str, "domain: periodic-sided channel with open ends, or absorbing disk", choices=("channel", "disk")),
+    "seed": P(0, int, "random seed: initial particles and every growth rate", minimum=0),
+    "t_end": P(6.0, float, "simulated time to run", "1/<gamma>", minimum=0.0, exclusive_minimum=True),
+    "snapshot_interval": P(0.1, float, "time between written frames", "1/<gamma>", minimum=0.0, exclusive_minimum=True),
+    # growth and division
+    "growth_rate_min": P(0.75, float, "lower bound of the uniform growth-rate distribution", "<gamma>", minimum=0.0, exclusive_minimum=True),
+    "growth_rate_max": P(1.25, float, "upper bound of the uniform growth-rate distribution (paper prints 4/5; 5/4 reproduces <g> = 0.4414)", "<gamma>", minimum=0.0, exclusive_minimum=True),
+    "division_angle_noise": P(0.0, float, "standard deviation of the daughters' angle kick at division", "rad", minimum=0.0, ours=True),
+    "n_initial": P(4, int, "number of randomly oriented particles at t = 0", minimum=1, maximum=1000, ours=True),
+    "seed_radius": P(3.0, float, "initial particles are placed in a disk of this radius at the centre", "W_birth", minimum=0.0, exclusive_minimum=True, ours=True),
+    # domains
+    "channel_width": P(24.0, float, "channel width across (x), periodic unless channel_walls", minimum=0.0, exclusive_minimum=True),
+    "channel_length": P(40.0, float, "channel length along y; particles leaving |y| > length/2 are removed", minimum=0.0, exclusive_minimum=True),
+    "channel_walls": P(False, bool, "hard side walls at x = +-width/2 instead of periodic sides"),
+    "disk_radius": P(20.0, float, "disk radius; particles leaving r > radius are removed", minimum=0.0, exclusive_minimum=True),
+    # mechanics
+    "rod_stiffness": P(2.0e4, float, "Hertz prefactor Y of the rod contact law", minimum=0.0, exclusive_minimum=True, ours=True),
+    "ellipse_stiffness": P(2.0e3, float, "chord-law stiffness k_e (force per chord length)", minimum=0.0, exclusive_minimum=True, ours=True),
+    "rod_contact_point": P("load_centroid", str, "where a rod contact force acts along near-parallel sides: centroid of the overlap depth, or the closest points (midpoint only if exactly parallel)", choices=("load_centroid", "closest"), ours=True),
+    "friction": P(1.0, float, "substrate friction per unit area zeta (mu_t = 1/(zeta A), mu_r = 1/(zeta J))", minimum=0.0, exclusive_minimum=True, ours=True),
+    # time stepping
+    "integrator": P("euler", str, "explicit Euler, or Heun (second order, two force evaluations per step)", choices=("euler", "heun"), ours=True),
+    "step_control": P("adaptive", str, "adaptive: dt = clamp(dx_max / v_max, dt_min, dt_max); fixed: dt = dt_fixed", choices=("adaptive", "fixed"), ours=True),
+    "dx_max": P(0.005, float, "adaptive step: largest displacement of any outline point per step", "W_birth", minimum=0.0, exclusive_minimum=True, ours=True),
+    "dt_min": P(1e-7, float, "adaptive step: smallest allowed step; needing a smaller one stops the run", "1/<gamma>", minimum=0.0, exclusive_minimum=True, ours=True),
+    "dt_max": P(5e-3, float, "adaptive step: largest step", "1/<gamma>", minimum=0.0, exclusive_minimum=True, ours=True),
+    "dt_fixed": P(1e-4, float, "fixed step size", "1/<gamma>", minimum=0.0, exclusive_minimum=True, ours=True),
+    # safety
+    "max_overlap": P(0.5, float, "stop if a rod contact's overlap 2R_c - |delta| exceeds this fraction of W", minimum=0.0, exclusive_minimum=True),
+    "max_chord": P(2.0, float, "stop if an ellipse contact's chord exceeds this multiple of W", minimum=0.0, exclusive_minimum=True),
+    "max_particles": P(300_000, int, "stop if the particle count exceeds this", minimum=1),
+    # running
+    "checkpoint_interval": P(300.0, float, "wall-clock seconds between checkpoints", "s", minimum=0.0),
+    "progress_interval": P(10.0, float, "wall-clock seconds between progress lines", "s", minimum=0.0),
+    "threads": P(0, int, "numba threads (0: all cores)", minimum=0),
+}
+
+# Keys that never change the simulated numbers (they may differ between a run and its resume).
+RUNTIME_KEYS = ("checkpoint_interval", "progress_interval", "threads")
+
+
+def defaults():
+    return {k: p.default for k, p in PARAMETERS.items()}
+
+
+def _coerce(key, value):
+    p = PARAMETERS[key]
+    if p.kind is bool:
+        if isinstance(value, bool):
+            return value
+        if isinstance(value, str) and value.lower() in ("true", "false", "1", "0", "yes", "no"):
+            return value.lower() in ("true", "1", "yes")
+        raise ConfigError(f"config key '{key}': expected true or false, got {value!r}")
+    if p.kind is int:
+        if isinstance(value, bool):
+            raise ConfigError(f"config key '{key}': expected an integer, got {value!r}")
+        if isinstance(value, int):
+            return value
+        if isinstance(value, float) and value.is_integer():
+            return int(value)
+        if isinstance(value, str):
+            try:
+                return int(value)
+            except ValueError:
+                pass
+        raise ConfigError(f"config key '{key}': expected an integer, got {value!r}")
+    if p.kind is float:
+        if isinstance(value, bool):
+            raise ConfigError(f"config key '{key}': expected a number, got {value!r}")
+        try:
+            return float(value)
+        except (TypeError, ValueError):
+            raise ConfigError(f"config key '{key}': expected a number, got {value!r}") from None
+    if not isinstance(value, str):
+        raise ConfigError(f"config key '{key}': expected one of {', '.join(p.choices)}, got {value!r}")
+    return value
+
+
+def _check_range(key, value):
+    p = PARAMETERS[key]
+    if p.choices and value not in p.choices:
+        raise ConfigError(f"config key '{key}': {value!r} is not allowed; allowed values: {', '.join(p.choices)}")
+    if p.minimum is not None:
+        if value < p.minimum or (p.exclusive_minimum and value == p.minimum):
+            rel = ">" if p.exclusive_minimum else ">="
+            raise ConfigError(f"config key '{key}': {value!r} is out of range; it must be {rel} {p.minimum}")
+    if p.maximum is not None and value > p.maximum:
+        raise ConfigError(f"config key '{key}': {value!r} is out of range; it must be <= {p.maximum}")
+    if value != value:  # NaN
+        raise ConfigError(f"config key '{key}': NaN is not allowed")
+
+
+def validate(cfg):
+    """Return a complete, type-checked copy of ``cfg`` (defaults filled in)."""
+    unknown = sorted(set(cfg) - set(PARAMETERS))
+    if unknown:
+        raise ConfigError(
+            f"unknown config key(s): {', '.join(unknown)}; allowed keys: {', '.join(PARAMETERS)}"
+        )
+    out = defaults()
+    for key, value in cfg.items():
+        v = _coerce(key, value)
+        _check_range(key, v)
+        out[key] = v
+    if out["growth_rate_max"] < out["growth_rate_min"]:
+        raise ConfigError("config keys 'growth_rate_min'/'growth_rate_max': the minimum exceeds the maximum")
+    if out["dt_max"] < out["dt_min"]:
+        raise ConfigError("config keys 'dt_min'/'dt_max': dt_min exceeds dt_max")
+    return out
+
+
+def load_yaml(path):
+    if not os.path.exists(path):
+        raise ConfigError(f"config file {path!r} does not exist")
+    with open(path) as fh:
+        data = yaml.safe_load(fh) or {}
+    if not isinstance(data, dict):
+        raise ConfigError(f"config file {path!r} must hold a mapping of keys to values")
+    return data
+
+
+def parse_set(items):
+    """``["key=value", ...]`` from ``--set`` into a dict (values parsed as YAML scalars)."""
+    out = {}
+    for item in items or ():
+        if "=" not in item:
+            raise ConfigError(f"--set expects key=value, got {item!r}")
+        key, raw = item.split("=", 1)
+        key = key.strip()
+        if key not in PARAMETERS:
+            raise ConfigError(f"unknown config key '{key}' in --set; allowed keys: {', '.join(PARAMETERS)}")
+        out[key] = yaml.safe_load(raw)
+    return out
+
+
+def physics_json(cfg):
+    """Sorted JSON of the keys that determine the simulated numbers (for hashes/checks)."""
+    return json.dumps({k: v for k, v in sorted(cfg.items()) if k not in RUNTIME_KEYS}, sort_keys=True)
+
+
+def help_table():
+    """Human-readable list of all keys, for ``--help`` and the docs."""
+    lines = []
+    for key, p in PARAMETERS.items():
+        allowed = f" {{{', '.join(p.choices)}}}" if p.choices else ""
+        unit = "" if p.unit == "1" else f" [{p.unit}]"
+        mark = " (ours)" if p.ours else ""
+        lines.append(f"  {key} = {p.default!r}{allowed}{unit}: {p.help}{mark}")
+    return "\n".join(lines)
+
+
+def json_schema():
+    """JSON schema of the simulation keys (used by the workflow's config schema)."""
+    props = {}
+    for key, p in PARAMETERS.items():
+        t = {str: "string", int: "integer", float: "number", bool: "boolean"}[p.kind]
+        s = {"type": t, "default": p.default, "description": p.help}
+        if p.choices:
+            s["enum"] = list(p.choices)
+        if p.minimum is not None:
+            s["exclusiveMinimum" if p.exclusive_minimum else "minimum"] = p.minimum
+        if p.maximum is not None:
+            s["maximum"] = p.maximum
+        props[key] = s
+    return {"type": "object", "properties": props, "additionalProperties": False}

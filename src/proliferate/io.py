@@ -1,0 +1,119 @@
+"""Trajectory files: netCDF4, CF conventions, one contiguous ragged array per frame.
+
+Layout: dimension ``frame`` (one per snapshot) and ``obs`` (all particles of all frames
+end to end).  ``n_particles(frame)`` carries ``sample_dimension = "obs"``; particle
+variables live on ``obs``.  Positions and per-particle quantities are float32 with zlib
+and shuffle (trajectories); ``time`` is float64.  Attributes hold the run's config as
+sorted JSON and provenance; no wall-clock time, so equal runs give equal bytes.
+"""
+
+import dataclasses
+import json
+import os
+
+import netCDF4
+import numpy as np
+
+# name: (dtype, long_name, units)
+PARTICLE_VARIABLES = {
+    "id": ("i8", "unique particle id (daughters get fresh ids)", "1"),
+    "x": ("f4", "centre x (across the channel); length unit: sqrt of a rod's birth area", "1"),
+    "y": ("f4", "centre y (along the channel); length unit: sqrt of a rod's birth area", "1"),
+    "theta": ("f4", "angle of the growth axis n = (cos theta, sin theta), unwrapped", "rad"),
+    "g": ("f4", "growth progress in [0, 1)", "1"),
+    "length": ("f4", "length along the growth axis L = (1 + g) a_d W / 2", "1"),
+    "growth_rate": ("f4", "growth rate gamma in units of the mean growth rate", "1"),
+    "sxx": ("f4", "contact virial xx: sum_j (c_ij - r_i)_x F_ij,x (friction zeta = 1 per area)", "1"),
+    "syy": ("f4", "contact virial yy", "1"),
+    "sxy": ("f4", "contact virial xy, symmetrised", "1"),
+}
+
+
+def ragged_to_frames(counts, arrays):
+    """Split contiguous ragged arrays into one dict of arrays per frame."""
+    counts = np.asarray(counts, dtype=np.int64)
+    edges = np.concatenate([[0], np.cumsum(counts)])
+    total = int(edges[-1])
+    for name, a in arrays.items():
+        if len(a) != total:
+            raise ValueError(f"ragged variable {name!r} has {len(a)} entries, counts sum to {total}")
+    return [{name: a[edges[k]:edges[k + 1]] for name, a in arrays.items()} for k in range(len(counts))]
+
+
+@dataclasses.dataclass
+class Trajectory:
+    """A run read back: per-frame arrays plus the file's metadata."""
+
+    time: np.ndarray
+    n_particles: np.ndarray
+    frames: list
+    attrs: dict
+    frame_variables: dict
+
+    @property
+    def config(self):
+        return json.loads(self.attrs["config"])
+
+    @property
+    def complete(self):
+        return self.attrs.get("complete") == "true"
+
+    def __len__(self):
+        return len(self.frames)
+
+
+def write_trajectory(path, time, counts, particles, frame_variables=None, attrs=None):
+    """Write a trajectory atomically (temporary file, then rename)."""
+    tmp = f"{path}.tmp"
+    counts = np.asarray(counts, dtype=np.int32)
+    with netCDF4.Dataset(tmp, "w", format="NETCDF4") as ds:
+        ds.createDimension("frame", len(counts))
+        ds.createDimension("obs", int(counts.sum()))
+        v = ds.createVariable("time", "f8", ("frame",))
+        v.long_name = "simulated time"
+        v.units = "1"
+        v.comment = "in units of the mean growth time 1/<gamma>"
+        v[:] = np.asarray(time, dtype=np.float64)
+        v = ds.createVariable("n_particles", "i4", ("frame",))
+        v.long_name = "number of particles in the frame"
+        v.sample_dimension = "obs"
+        v.units = "1"
+        v[:] = counts
+        for name, (dtype, long_name, units) in PARTICLE_VARIABLES.items():
+            var = ds.createVariable(name, dtype, ("obs",), zlib=True, shuffle=True, complevel=4)
+            var.long_name = long_name
+            var.units = units
+            var[:] = np.asarray(particles[name]).astype(dtype)
+        for name, (values, long_name, units) in (frame_variables or {}).items():
+            var = ds.createVariable(name, "f8", ("frame",))
+            var.long_name = long_name
+            var.units = units
+            var[:] = np.asarray(values, dtype=np.float64)
+        ds.Conventions = "CF-1.8"
+        ds.featureType = "trajectory"
+        for key, value in sorted((attrs or {}).items()):
+            ds.setncattr(key, _attr(value))
+    os.replace(tmp, path)
+
+
+def _attr(value):
+    if isinstance(value, bool) or value is None:
+        return str(value).lower()
+    if isinstance(value, (dict, list, tuple)):
+        return json.dumps(value, sort_keys=True)
+    return value
+
+
+def read_trajectory(path):
+    """Read a trajectory written by the engine; returns a :class:`Trajectory`."""
+    with netCDF4.Dataset(path) as ds:
+        counts = ds["n_particles"][:].filled().astype(np.int64)
+        arrays = {name: ds[name][:].filled() for name in PARTICLE_VARIABLES if name in ds.variables}
+        time = ds["time"][:].filled()
+        attrs = {k: ds.getncattr(k) for k in ds.ncattrs()}
+        frame_vars = {
+            name: ds[name][:].filled()
+            for name, var in ds.variables.items()
+            if var.dimensions == ("frame",) and name not in ("time", "n_particles")
+        }
+    return Trajectory(time, counts, ragged_to_frames(counts, arrays), attrs, frame_vars)
