@@ -307,6 +307,9 @@ def advance(n, x, y, th, g, gam, ids, next_id, t, t_target, ip, fp, counters):
     while t < t_target:
         if 2 * n + 2 > cap:
             return NEED_CAPACITY, n, next_id, t, -1, -1, 0.0
+        for i in range(n):
+            if not (np.isfinite(x[i]) and np.isfinite(y[i]) and np.isfinite(th[i])):
+                return ERR_NONFINITE, n, next_id, t, i, -1, np.nan
         vmax, imax, worst, wi, wj = _velocities(n, ip, fp, x, y, th, g, w, counters, True)
         if vmax != vmax or vmax == np.inf:
             return ERR_NONFINITE, n, next_id, t, imax, -1, vmax

@@ -369,7 +369,7 @@ class Run:
         where = f"at t = {st.t:.6g} (step {int(self.counters[D.C_STEPS])})"
         pid = lambda k: int(st.ids[k]) if 0 <= k < st.n else -1
         if status == D.ERR_NONFINITE:
-            return (f"non-finite velocity {where} for particle id {pid(i)}: the dynamics blew up; "
+            return (f"non-finite position or velocity {where} for particle id {pid(i)}: the dynamics blew up; "
                     "lower dx_max or dt_max (or dt_fixed), or check the stiffness")
         if status == D.ERR_OVERLAP:
             key = "max_overlap" if self.ip[D.I_SHAPE] == ROD else "max_chord"

@@ -1,0 +1,90 @@
+"""``proliferate bench``: particle-steps per second of the full step on a dense pack.
+
+The pack is a periodic box (a periodic-sided channel segment whose open ends are far
+from where anything moves during the benchmark) filled row by row with particles whose
+growth progress follows a growing population's distribution (density ~ 2^-g, mean
+0.443), axes along x with a little angular noise: rods in brick rows one width apart,
+ellipses in hexagonal rows (packing pi / (2 sqrt 3) = 0.907).  A warm-up call compiles
+and settles caches; then ``steps`` fixed steps are timed.
+"""
+
+import time
+
+import numba
+import numpy as np
+
+from .config import validate
+from .engine import dynamics as D
+from .engine.simulation import model_arrays
+from .shapes import ROD, SHAPES, area, rod_corner_radius, width_from_aspect
+
+
+def dense_pack(shape, a_d, n, seed=0):
+    """(x, y, theta, g, box_width, box_height, packing) for n particles."""
+    rng = np.random.default_rng(seed)
+    W = width_from_aspect(a_d)
+    rc = rod_corner_radius(a_d, W) if SHAPES[shape] == ROD else 0.0
+    g = -np.log2(1.0 - rng.uniform(size=n) / 2.0)
+    L = (1.0 + g) * a_d * W / 2.0
+    total_area = float(sum(area(SHAPES[shape], Li, W, rc) for Li in L))
+    hexagonal = SHAPES[shape] != ROD
+    row_h = W * (np.sqrt(3) / 2 if hexagonal else 1.0)
+    # box about square, width a whole number of mean particle lengths
+    box_w = np.sqrt(total_area / 0.9)
+    x = np.empty(n)
+    y = np.empty(n)
+    row, pos, k = 0, 0.0, 0
+    while k < n:
+        if pos + L[k] > box_w:
+            row += 1
+            pos = 0.5 * L[k] if hexagonal and row % 2 else 0.0
+            if pos + L[k] > box_w:
+                pos = 0.0
+        x[k] = pos + 0.5 * L[k] - 0.5 * box_w
+        y[k] = row * row_h
+        pos += L[k]
+        k += 1
+    box_h = (row + 1) * row_h
+    y -= 0.5 * box_h - 0.5 * row_h
+    theta = rng.normal(0.0, 0.02, n)
+    return x, y, theta, g, box_w, box_h, total_area / (box_w * box_h)
+
+
+def bench_engine(shape="rod", a_d=4.0, n=10_000, steps=50, threads=0, packing=0.92, seed=0, cfg=None):
+    """Time ``steps`` steps of ``n`` packed particles; returns a dict of figures."""
+    threads = threads or numba.config.NUMBA_NUM_THREADS
+    numba.set_num_threads(threads)
+    x, y, th, g, box_w, box_h, phi = dense_pack(shape, a_d, n, seed)
+    # squeeze towards the requested packing fraction (rows closer together)
+    if packing > phi:
+        f = phi / packing
+        y *= f
+        box_h *= f
+        phi = packing
+    base = dict(cfg or {})
+    base.update(shape=shape, aspect=a_d, geometry="channel", channel_width=box_w,
+                channel_length=box_h + 40.0, step_control="fixed", dt_fixed=1e-6,
+                max_overlap=10.0, max_chord=50.0, max_particles=10 * n)
+    c = validate(base)
+    ip, fp = model_arrays(c)
+    cap = 2 * n + 64
+    arrays = [np.zeros(cap) for _ in range(5)]
+    ids = np.arange(cap, dtype=np.int64)
+    for a, v in zip(arrays, (x, y, th, g, np.ones(n))):
+        a[:n] = v
+    counters = np.zeros(D.N_COUNTERS, dtype=np.int64)
+    dt = c["dt_fixed"]
+    D.advance(n, *arrays, ids, n, 0.0, 2 * dt, ip, fp, counters)  # compile and warm up
+    contacts0 = counters[D.C_CONTACTS]
+    steps0 = counters[D.C_STEPS]
+    t0 = time.perf_counter()
+    status, n1, *_ = D.advance(n, *arrays, ids, n, 2 * dt, (2 + steps) * dt, ip, fp, counters)
+    sec = time.perf_counter() - t0
+    done = counters[D.C_STEPS] - steps0
+    return {
+        "shape": shape, "a_d": a_d, "n_particles": n, "steps": int(done), "threads": threads,
+        "seconds": sec, "particle_steps_per_second": n * done / sec,
+        "ns_per_particle_step": 1e9 * sec / (n * done), "packing_fraction": phi,
+        "contacts_per_particle": float(counters[D.C_CONTACTS] - contacts0) / (done * n),
+        "status": int(status),
+    }

@@ -1,0 +1,153 @@
+"""Runs as a user makes them: determinism, resume after SIGKILL, clear failures, I/O."""
+
+import filecmp
+import os
+import signal
+import subprocess
+import sys
+import time
+
+import numpy as np
+import pytest
+
+from proliferate.config import ConfigError, validate
+from proliferate.engine import SimulationError
+from proliferate.engine.simulation import Run
+from proliferate.io import ragged_to_frames, read_trajectory, write_trajectory
+
+SMALL = dict(shape="rod", aspect=2.0, geometry="disk", disk_radius=7.0, t_end=3.0, seed=1)
+
+
+def _cli(*args, **kw):
+    return subprocess.run([sys.executable, "-m", "proliferate.cli", *args], capture_output=True, text=True, **kw)
+
+
+def test_same_seed_same_bytes_and_thread_count_does_not_matter(tmp_path):
+    a, b, c = (str(tmp_path / f"{k}.nc") for k in "abc")
+    Run(dict(SMALL, threads=1), a).run()
+    Run(dict(SMALL, threads=1), b).run()
+    Run(dict(SMALL, threads=2), c).run()
+    assert filecmp.cmp(a, b, shallow=False)
+    assert filecmp.cmp(a, c, shallow=False)
+    t = read_trajectory(a)
+    assert t.complete and t.n_particles[-1] > 20 and len(t) == 31
+    d = str(tmp_path / "d.nc")
+    Run(dict(SMALL, seed=2), d).run()
+    assert not filecmp.cmp(a, d, shallow=False)
+
+
+def test_killed_run_resumes_to_the_identical_file(tmp_path):
+    ref = str(tmp_path / "ref.nc")
+    out = str(tmp_path / "out.nc")
+    args = ["simulate", "--shape", "ellipse", "--aspect", "1.5", "--geometry", "disk", "--seed", "4",
+            "--t-end", "3.5", "--out", out, "--set", "disk_radius=7", "--set", "checkpoint_interval=0"]
+    p = subprocess.Popen([sys.executable, "-m", "proliferate.cli", "-q", *args])
+    parts = out + ".parts"
+    deadline = time.time() + 120
+    while time.time() < deadline:
+        if os.path.isdir(parts) and len([f for f in os.listdir(parts) if f.startswith("segment_")]) >= 3:
+            break
+        time.sleep(0.05)
+    os.kill(p.pid, signal.SIGKILL)
+    p.wait()
+    assert not os.path.exists(out) and os.path.exists(os.path.join(parts, "checkpoint.npz"))
+    r = _cli("-q", *args)
+    assert r.returncode == 0, r.stderr
+    ref_args = [a if a != out else ref for a in args]
+    r = _cli("-q", *ref_args)
+    assert r.returncode == 0, r.stderr
+    assert filecmp.cmp(out, ref, shallow=False)
+    assert not os.path.exists(parts)
+    # an unchanged re-run has nothing to do
+    r = _cli(*args)
+    assert r.returncode == 0 and "nothing to do" in r.stderr
+
+
+def test_checkpoint_of_another_config_is_refused(tmp_path):
+    out = str(tmp_path / "x.nc")
+    run = Run(dict(SMALL, t_end=0.5), out)
+    run.run()
+    os.makedirs(out + ".parts")
+    st = __import__("proliferate.engine.simulation", fromlist=["initial_state"]).initial_state(run.cfg)
+    run._checkpoint(st, 0)
+    other = Run(dict(SMALL, t_end=0.5, seed=9), out)
+    with pytest.raises(SimulationError, match="different configuration"):
+        other.run()
+
+
+def test_soft_contacts_stop_with_a_clear_error_and_an_incomplete_file(tmp_path):
+    out = str(tmp_path / "soft.nc")
+    r = _cli("simulate", "--shape", "rod", "--aspect", "2", "--geometry", "disk", "--t-end", "4",
+             "--out", out, "--set", "disk_radius=8", "--set", "rod_stiffness=5")
+    assert r.returncode == 3
+    assert "max_overlap" in r.stderr and "rod_stiffness" in r.stderr and "particle id" in r.stderr
+    t = read_trajectory(out)
+    assert not t.complete and "max_overlap" in t.attrs["error"]
+    assert len(t) >= 1
+
+
+def test_step_floor_and_particle_cap_stop_the_run(tmp_path):
+    with pytest.raises(SimulationError, match="dt_min"):
+        Run(dict(SMALL, dx_max=1e-9, dt_min=1e-5, dt_max=1e-3), str(tmp_path / "a.nc")).run()
+    with pytest.raises(SimulationError, match="max_particles"):
+        Run(dict(SMALL, max_particles=10), str(tmp_path / "b.nc")).run()
+    assert not read_trajectory(str(tmp_path / "b.nc")).complete
+
+
+def test_nonfinite_state_is_caught():
+    from engine_helpers import advance, arrays_for, state
+    from proliferate.engine import dynamics as D
+
+    cfg, ip, fp = arrays_for(dict(shape="rod", aspect=2.0, geometry="disk"))
+    st = state([0.0, np.nan], [0.0, 0.5], [0.0, 0.0], [0.2, 0.2])
+    status, *_ = advance(st, 0.1, ip, fp)
+    assert status == D.ERR_NONFINITE
+
+
+@pytest.mark.parametrize("cfg,match", [
+    (dict(shape="disk"), "'shape'.*allowed values: rod, ellipse"),
+    (dict(geometry="box"), "'geometry'"),
+    (dict(aspect=-1.0), "'aspect'.*out of range"),
+    (dict(aspect="four"), "'aspect'.*expected a number"),
+    (dict(seed=1.5), "'seed'.*integer"),
+    (dict(channel_walls="maybe"), "'channel_walls'"),
+    (dict(stiffness=3.0), "unknown config key.*stiffness"),
+    (dict(dt_min=1.0, dt_max=0.1), "dt_min"),
+])
+def test_bad_config_names_the_key(cfg, match):
+    with pytest.raises(ConfigError, match=match):
+        validate(cfg)
+
+
+def test_cli_rejects_bad_values_with_exit_code_2(tmp_path):
+    r = _cli("simulate", "--shape", "rod", "--out", str(tmp_path / "x.nc"), "--set", "aspect=0")
+    assert r.returncode == 2 and "'aspect'" in r.stderr
+    r = _cli("simulate", "--out", str(tmp_path / "x.nc"), "--set", "nonsense=1")
+    assert r.returncode == 2 and "unknown config key 'nonsense'" in r.stderr
+    r = _cli("simulate", "--help")
+    assert r.returncode == 0 and "rod_stiffness" in r.stdout and "dx_max" in r.stdout
+
+
+def test_too_narrow_channel_is_refused():
+    with pytest.raises(SimulationError, match="channel_width"):
+        Run(dict(shape="rod", aspect=8.0, geometry="channel", channel_width=6.0), "unused.nc")
+
+
+def test_ragged_round_trip(tmp_path):
+    rng = np.random.default_rng(0)
+    counts = np.array([3, 0, 5, 2])
+    total = counts.sum()
+    particles = {name: rng.normal(size=total).astype(np.float32) for name in
+                 ("x", "y", "theta", "g", "length", "growth_rate", "sxx", "syy", "sxy")}
+    particles["id"] = np.arange(total)
+    path = str(tmp_path / "r.nc")
+    write_trajectory(path, [0.0, 0.1, 0.2, 0.3], counts, particles, attrs={"config": "{}", "complete": True})
+    t = read_trajectory(path)
+    assert list(t.n_particles) == list(counts) and t.complete
+    frames = ragged_to_frames(counts, particles)
+    for a, b in zip(t.frames, frames):
+        for k in particles:
+            assert np.array_equal(a[k], b[k])
+    assert len(t.frames[1]["x"]) == 0
+    with pytest.raises(ValueError, match="counts sum"):
+        ragged_to_frames([1, 2], {"x": np.zeros(4)})
