@@ -14,6 +14,7 @@ from proliferate.config import ConfigError, validate
 from proliferate.engine import SimulationError
 from proliferate.engine.simulation import Run
 from proliferate.io import ragged_to_frames, read_trajectory, write_trajectory
+from proliferate.config import markdown_table
 
 SMALL = dict(shape="rod", aspect=2.0, geometry="disk", disk_radius=7.0, t_end=3.0, seed=1)
 
@@ -151,3 +152,9 @@ def test_ragged_round_trip(tmp_path):
     assert len(t.frames[1]["x"]) == 0
     with pytest.raises(ValueError, match="counts sum"):
         ragged_to_frames([1, 2], {"x": np.zeros(4)})
+
+
+def test_readme_lists_every_config_key_as_generated():
+    root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+    with open(os.path.join(root, "README.md")) as fh:
+        assert markdown_table() in fh.read(), "regenerate with: proliferate params --markdown"

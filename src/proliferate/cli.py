@@ -49,7 +49,9 @@ def _bench_contacts(args):
 
 
 def _params(args):
-    print(help_table())
+    from .config import markdown_table
+
+    print(markdown_table() if args.markdown else help_table())
     return 0
 
 
@@ -93,6 +95,7 @@ def build_parser():
     c.set_defaults(func=_bench_contacts)
 
     q = sub.add_parser("params", help="list every config key with its default and meaning")
+    q.add_argument("--markdown", action="store_true", help="as the table in docs/model.md")
     q.set_defaults(func=_params)
     return p
 

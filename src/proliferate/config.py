@@ -46,13 +46,13 @@ PARAMETERS = {
     "n_initial": P(4, int, "number of randomly oriented particles at t = 0", minimum=1, maximum=1000, ours=True),
     "seed_radius": P(3.0, float, "initial particles are placed in a disk of this radius at the centre", "W_birth", minimum=0.0, exclusive_minimum=True, ours=True),
     # domains
-    "channel_width": P(24.0, float, "channel width across (x), periodic unless channel_walls", minimum=0.0, exclusive_minimum=True),
-    "channel_length": P(40.0, float, "channel length along y; particles leaving |y| > length/2 are removed", minimum=0.0, exclusive_minimum=True),
+    "channel_width": P(20.0, float, "channel width across (x), periodic unless channel_walls", minimum=0.0, exclusive_minimum=True),
+    "channel_length": P(30.0, float, "channel length along y; particles leaving |y| > length/2 are removed", minimum=0.0, exclusive_minimum=True),
     "channel_walls": P(False, bool, "hard side walls at x = +-width/2 instead of periodic sides"),
-    "disk_radius": P(20.0, float, "disk radius; particles leaving r > radius are removed", minimum=0.0, exclusive_minimum=True),
+    "disk_radius": P(15.0, float, "disk radius; particles leaving r > radius are removed", minimum=0.0, exclusive_minimum=True),
     # mechanics
-    "rod_stiffness": P(2.0e4, float, "Hertz prefactor Y of the rod contact law", minimum=0.0, exclusive_minimum=True, ours=True),
-    "ellipse_stiffness": P(2.0e3, float, "chord-law stiffness k_e (force per chord length)", minimum=0.0, exclusive_minimum=True, ours=True),
+    "rod_stiffness": P(1.7e5, float, "Hertz prefactor Y of the rod contact law (median overlap <= 2% W at the centre of the default channel, docs/model.md)", minimum=0.0, exclusive_minimum=True, ours=True),
+    "ellipse_stiffness": P(300.0, float, "chord-law stiffness k_e, force per chord length (median overlap <= 2% W at the centre of the default channel)", minimum=0.0, exclusive_minimum=True, ours=True),
     "rod_contact_point": P("load_centroid", str, "where a rod contact force acts along near-parallel sides: centroid of the overlap depth, or the closest points (midpoint only if exactly parallel)", choices=("load_centroid", "closest"), ours=True),
     "friction": P(1.0, float, "substrate friction per unit area zeta (mu_t = 1/(zeta A), mu_r = 1/(zeta J))", minimum=0.0, exclusive_minimum=True, ours=True),
     # time stepping
@@ -184,6 +184,24 @@ def help_table():
         mark = " (ours)" if p.ours else ""
         lines.append(f"  {key} = {p.default!r}{allowed}{unit}: {p.help}{mark}")
     return "\n".join(lines)
+
+
+def markdown_table():
+    """The parameter reference of docs/model.md (a test keeps the two in step)."""
+    rows = ["| key | default | unit | allowed | meaning |", "|---|---|---|---|---|"]
+    for key, p in PARAMETERS.items():
+        if p.choices:
+            allowed = ", ".join(p.choices)
+        elif p.kind is bool:
+            allowed = "true, false"
+        else:
+            lo = "" if p.minimum is None else (f"> {p.minimum}" if p.exclusive_minimum else f">= {p.minimum}")
+            hi = "" if p.maximum is None else f"<= {p.maximum}"
+            allowed = ", ".join(x for x in (lo, hi) if x)
+        default = str(p.default).lower() if isinstance(p.default, bool) else p.default
+        mark = " **(ours)**" if p.ours else ""
+        rows.append(f"| `{key}` | `{default}` | {p.unit} | {allowed} | {p.help}{mark} |")
+    return "\n".join(rows)
 
 
 def json_schema():

@@ -1,0 +1,17 @@
+# proliferate: from config to trajectories (and, as the workflow grows, to the figures).
+from snakemake.utils import min_version
+
+min_version("8.0")
+
+
+configfile: "config/config.yaml"
+
+
+include: "workflow/rules/common.smk"
+include: "workflow/rules/simulate.smk"
+
+
+rule all:
+    input:
+        all_trajectories(),
+    default_target: True

@@ -1,0 +1,3 @@
+cores: all
+rerun-triggers: [mtime, params, input, code]
+printshellcmds: true

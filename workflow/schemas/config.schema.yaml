@@ -1,0 +1,30 @@
+$schema: "https://json-schema.org/draft/2020-12/schema"
+description: proliferate workflow configuration
+type: object
+additionalProperties: false
+required: [grid]
+properties:
+  grid:
+    type: object
+    additionalProperties: false
+    required: [shape, aspect, geometry, seeds]
+    properties:
+      shape:
+        type: array
+        minItems: 1
+        items: {type: string, enum: [rod, ellipse]}
+      aspect:
+        type: array
+        minItems: 1
+        items: {type: number, minimum: 0.1, maximum: 20}
+      geometry:
+        type: array
+        minItems: 1
+        items: {type: string, enum: [channel, disk]}
+      seeds:
+        type: array
+        minItems: 1
+        items: {type: integer, minimum: 0}
+  simulation:
+    description: keys of `proliferate params`; checked by proliferate.config.validate
+    type: object
