@@ -1,10 +1,11 @@
 """Cell lists: candidate pairs in O(N), across the periodic side of the channel.
 
 The grid is fixed for a run (cell size at least the largest interaction range, the sum
-of two bounding radii at division).  Each particle ``i`` enumerates the particles
-``j > i`` (array order) in its own and the eight neighbouring cells whose bounding
-circles overlap; the same routine counts (first pass) and writes (second pass), so the
-pair list has no cap and both passes agree by construction.
+of two bounding radii at division).  Each particle ``i`` enumerates the particles after
+it in its own cell and all particles in four of its eight neighbour cells (a half
+stencil: every pair of particles is met exactly once), keeping those whose bounding
+circles overlap.  The order is fixed by the cell sort, so the pair list -- and every
+result -- is the same for any thread count.
 """
 
 import numpy as np
@@ -24,7 +25,12 @@ def cell_of(x, y, x0, y0, cell, nx, ny):
 
 @jit()
 def build_cells(n, x, y, x0, y0, cell, nx, ny):
-    """Counting sort of particles into cells: (start (nx*ny+1,), items (n,))."""
+    """Counting sort of particles into cells.
+
+    Returns ``start`` (nx*ny+1,), ``items`` (n,: particles grouped by cell, ascending
+    within a cell), ``slot`` (n,: each particle's position in ``items``) and ``idx``
+    (n,: each particle's cell).
+    """
     ncell = nx * ny
     counts = np.zeros(ncell + 1, dtype=np.int64)
     idx = np.empty(n, dtype=np.int64)
@@ -37,65 +43,99 @@ def build_cells(n, x, y, x0, y0, cell, nx, ny):
         counts[k + 1] += counts[k]
     fill = counts[:-1].copy()
     items = np.empty(n, dtype=np.int64)
+    slot = np.empty(n, dtype=np.int64)
     for i in range(n):  # ascending i within each cell: deterministic order
         k = idx[i]
         items[fill[k]] = i
+        slot[i] = fill[k]
         fill[k] += 1
-    return counts, items
+    return counts, items, slot, idx
+
+
+# Half stencil: the own cell (forward in cell order) and four neighbours, so that every
+# pair of cells is visited once.
+_STENCIL_X = (1, -1, 0, 1)
+_STENCIL_Y = (0, 1, 1, 1)
 
 
 @jit()
-def candidates_of(i, x, y, rb, start, items, x0, y0, cell, nx, ny, period, out_j, out_dx, offset, write):
-    """Particles j > i whose bounding circles overlap i's; returns their count.
+def candidates_of(i, x, y, rb, start, items, slot, idx, nx, ny, period, out_j, out_dx, width):
+    """Partners of ``i`` in its half stencil whose bounding circles overlap i's.
 
-    With ``write`` the partners go to ``out_j[offset:]`` and the x-offset of the
-    partner's nearest periodic image to ``out_dx`` (0 without periodicity).
+    Writes up to ``width`` partners into row ``i`` of ``out_j`` (and the x-offset of the
+    partner's nearest periodic image into ``out_dx``); returns the full count, so the
+    caller can retry with wider rows.
     """
-    ix, iy = cell_of(x[i], y[i], x0, y0, cell, nx, ny)
+    iy = idx[i] // nx
+    ix = idx[i] - iy * nx
+    half = 0.5 * period
     m = 0
-    for ddy in range(-1, 2):
-        jy = iy + ddy
-        if jy < 0 or jy >= ny:
-            continue
-        for ddx in range(-1, 2):
-            jx = ix + ddx
+    xi = x[i]
+    yi = y[i]
+    ri = rb[i]
+    for s in range(5):
+        if s == 0:
+            k = iy * nx + ix
+            q0 = slot[i] + 1
+        else:
+            jx = ix + _STENCIL_X[s - 1]
+            jy = iy + _STENCIL_Y[s - 1]
+            if jy >= ny:
+                continue
             if period > 0.0:
                 jx = jx % nx
             elif jx < 0 or jx >= nx:
                 continue
             k = jy * nx + jx
-            for q in range(start[k], start[k + 1]):
-                j = items[q]
-                if j <= i:
-                    continue
-                dx = x[j] - x[i]
-                shift = 0.0
-                if period > 0.0:
-                    shift = -period * np.round(dx / period)
-                    dx += shift
-                dy = y[j] - y[i]
-                r = rb[i] + rb[j]
-                if dx * dx + dy * dy < r * r:
-                    if write:
-                        out_j[offset + m] = j
-                        out_dx[offset + m] = shift
-                    m += 1
+            q0 = start[k]
+        for q in range(q0, start[k + 1]):
+            j = items[q]
+            dx = x[j] - xi
+            shift = 0.0
+            if period > 0.0:  # nearest image (positions are wrapped into one period)
+                if dx > half:
+                    shift = -period
+                elif dx < -half:
+                    shift = period
+                dx += shift
+            dy = y[j] - yi
+            r = ri + rb[j]
+            if dx * dx + dy * dy < r * r:
+                if m < width:
+                    out_j[i, m] = j
+                    out_dx[i, m] = shift
+                m += 1
     return m
 
 
 @jit(parallel=True)
 def candidate_pairs(n, x, y, rb, x0, y0, cell, nx, ny, period):
-    """All candidate pairs: (first (n+1,), partner j, image shift dx), CSR by i."""
-    start, items = build_cells(n, x, y, x0, y0, cell, nx, ny)
-    counts = np.zeros(n + 1, dtype=np.int64)
-    dummy_j = np.empty(0, dtype=np.int64)
-    dummy_dx = np.empty(0)
-    for i in prange(n):
-        counts[i + 1] = candidates_of(i, x, y, rb, start, items, x0, y0, cell, nx, ny, period, dummy_j, dummy_dx, 0, False)
+    """All candidate pairs: (first (n+1,), partner j, image shift dx), CSR by i.
+
+    One pass into rows of a guessed width; a row that overflows widens all rows and the
+    pass is repeated, so there is no cap on partners per particle.
+    """
+    start, items, slot, idx = build_cells(n, x, y, x0, y0, cell, nx, ny)
+    counts = np.zeros(n, dtype=np.int64)
+    width = 16
+    while True:
+        rows_j = np.empty((n, width), dtype=np.int64)
+        rows_dx = np.empty((n, width))
+        for i in prange(n):
+            counts[i] = candidates_of(i, x, y, rb, start, items, slot, idx, nx, ny, period, rows_j, rows_dx, width)
+        widest = 0
+        for i in range(n):
+            widest = max(widest, counts[i])
+        if widest <= width:
+            break
+        width = widest
+    first = np.zeros(n + 1, dtype=np.int64)
     for i in range(n):
-        counts[i + 1] += counts[i]
-    pj = np.empty(counts[n], dtype=np.int64)
-    pdx = np.empty(counts[n])
+        first[i + 1] = first[i] + counts[i]
+    pj = np.empty(first[n], dtype=np.int64)
+    pdx = np.empty(first[n])
     for i in prange(n):
-        candidates_of(i, x, y, rb, start, items, x0, y0, cell, nx, ny, period, pj, pdx, counts[i], True)
-    return counts, pj, pdx
+        for m in range(counts[i]):
+            pj[first[i] + m] = rows_j[i, m]
+            pdx[first[i] + m] = rows_dx[i, m]
+    return first, pj, pdx
