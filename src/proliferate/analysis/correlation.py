@@ -1,0 +1,126 @@
+"""Two-point orientation correlation and its damped-oscillation fit.
+
+    c(r) = < 2 cos^2(phi_i - phi_j) - 1 >_{|x_i - x_j| in bin(r)}  ( = < cos 2(phi_i - phi_j) > )
+
+over pairs i != j, found with the engine's cell lists (O(N) per frame up to r_max, the
+minimum image across a periodic side), and the fit
+
+    c(r) ~ a exp(-omega mu r) cos(omega r sqrt(1 - mu^2)),   omega > 0, mu in (0, 1].
+"""
+
+import numpy as np
+from scipy.optimize import least_squares
+
+from ..engine.neighbours import candidate_pairs
+
+
+def pairs_within(x, y, r_max, period_x=None):
+    """All pairs (i, j), i != j counted once, closer than r_max; returns (i, j, distance)."""
+    x = np.ascontiguousarray(x, dtype=float)
+    y = np.ascontiguousarray(y, dtype=float)
+    n = len(x)
+    if n < 2:
+        return np.zeros(0, int), np.zeros(0, int), np.zeros(0)
+    if period_x:
+        if r_max > period_x / 2:
+            raise ValueError(f"r_max = {r_max} exceeds half the period {period_x}: pairs would be counted twice")
+        nx = int(np.floor(period_x / r_max))
+        x = x - period_x * np.floor(x / period_x + 0.5)
+        if nx < 3:  # too few cells for the stencil: all pairs, minimum image
+            i, j = np.triu_indices(n, 1)
+            dx = x[j] - x[i]
+            dx -= period_x * np.round(dx / period_x)
+            d = np.hypot(dx, y[j] - y[i])
+            keep = d < r_max
+            return i[keep], j[keep], d[keep]
+        cell, x0, period = period_x / nx, -period_x / 2, float(period_x)
+    else:
+        cell, x0, period = r_max, x.min() - 1e-9, 0.0
+        nx = int(np.ceil((x.max() - x0) / cell)) + 1
+    y0 = y.min() - 1e-9
+    ny = int(np.ceil((y.max() - y0) / cell)) + 1
+    rb = np.full(n, 0.5 * r_max)
+    first, pj, pdx = candidate_pairs(n, x, y, rb, x0, y0, cell, nx, ny, period)
+    pi = np.repeat(np.arange(n), np.diff(first))
+    d = np.hypot(x[pj] + pdx - x[pi], y[pj] - y[pi])
+    return pi, pj, d
+
+
+def orientation_correlation(x, y, theta, r_edges, period_x=None):
+    """Bin means of cos 2(phi_i - phi_j) over pair distances; NaN where a bin is empty.
+
+    Returns ``(c, counts)``, one entry per bin of ``r_edges``.
+    """
+    r_edges = np.asarray(r_edges, dtype=float)
+    i, j, d = pairs_within(x, y, r_edges[-1], period_x)
+    theta = np.asarray(theta, dtype=float)
+    val = np.cos(2.0 * (theta[i] - theta[j]))
+    idx = np.searchsorted(r_edges, d, side="right") - 1
+    ok = (idx >= 0) & (idx < len(r_edges) - 1)
+    nb = len(r_edges) - 1
+    counts = np.bincount(idx[ok], minlength=nb)
+    sums = np.bincount(idx[ok], weights=val[ok], minlength=nb)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        c = np.where(counts > 0, sums / np.maximum(counts, 1), np.nan)
+    return c, counts
+
+
+def damped_oscillation(r, a, omega, mu):
+    mu = min(max(mu, 0.0), 1.0)
+    return a * np.exp(-omega * mu * r) * np.cos(omega * r * np.sqrt(1.0 - mu * mu))
+
+
+def fit_damped_oscillation(r, c, weights=None):
+    """Least-squares fit of c(r) ~ a exp(-omega mu r) cos(omega r sqrt(1 - mu^2)).
+
+    ``mu = cos(phi)`` with ``phi in [0, pi/2)`` is fitted, so the critically damped case
+    ``mu = 1`` is an interior-smooth point rather than a singular bound.  A soft-L1 loss
+    keeps noisy tails from dominating; several starts, the best kept.  Returns a dict
+    with ``a, omega, mu`` and their standard errors ``a_err, omega_err, mu_err`` (for
+    ``mu`` the change when ``phi`` moves by one standard error), and ``cost``.
+    """
+    r = np.asarray(r, dtype=float)
+    c = np.asarray(c, dtype=float)
+    w = np.ones_like(c) if weights is None else np.asarray(weights, dtype=float)
+    ok = np.isfinite(c) & np.isfinite(r) & (w > 0)
+    r, c, w = r[ok], c[ok], w[ok]
+    if len(r) < 4:
+        raise ValueError("need at least four finite points to fit a, omega and mu")
+    sw = np.sqrt(w / w.mean())
+
+    def model(p, rr):
+        a, omega, phi = p
+        return a * np.exp(-omega * np.cos(phi) * rr) * np.cos(omega * rr * np.sin(phi))
+
+    def resid(p):
+        return sw * (model(p, r) - c)
+
+    a0 = c[np.argmin(r)] if abs(c[np.argmin(r)]) > 0 else 1.0
+    # decay length guess: where |c| first drops below a0/e
+    below = np.nonzero(np.abs(c) < abs(a0) / np.e)[0]
+    ell = r[below[0]] if len(below) else r.max()
+    best = None
+    for phi0 in (0.0, 0.4, 0.8, 1.2):
+        for scale in (0.5, 1.0, 2.0):
+            p0 = [a0, 1.0 / max(scale * ell * max(np.cos(phi0), 0.3), 1e-6), phi0]
+            try:
+                res = least_squares(resid, p0, bounds=([-np.inf, 1e-12, 0.0], [np.inf, np.inf, np.pi / 2 - 1e-9]),
+                                    loss="soft_l1", f_scale=0.1 * max(np.std(c), 1e-12))
+            except ValueError:
+                continue
+            if best is None or res.cost < best.cost:
+                best = res
+    a, omega, phi = best.x
+    J = best.jac
+    dof = max(len(r) - 3, 1)
+    s2 = 2 * best.cost / dof
+    try:
+        cov = np.linalg.pinv(J.T @ J) * s2
+        err = np.sqrt(np.maximum(np.diag(cov), 0.0))
+    except np.linalg.LinAlgError:
+        err = np.full(3, np.nan)
+    mu = float(np.cos(phi))
+    dphi = err[2]
+    mu_err = float(max(abs(np.cos(max(phi - dphi, 0.0)) - mu), abs(np.cos(min(phi + dphi, np.pi / 2)) - mu)))
+    return {"a": float(a), "omega": float(omega), "mu": mu, "a_err": float(err[0]),
+            "omega_err": float(err[1]), "mu_err": mu_err, "cost": float(best.cost)}

@@ -1,0 +1,239 @@
+"""Analysis functions against answers known in advance and naive all-pairs versions."""
+
+import numpy as np
+import pytest
+from scipy.special import j0
+
+from engine_helpers import arrays_for, forces, state
+from proliferate.analysis import (
+    box_packing, boxes, channel_centre_stress, channel_flow, channel_order, damped_oscillation,
+    fit_damped_oscillation, folded_angle_deg, local_velocity_frame, local_velocity_statistics,
+    nematic_tensor, orientation_correlation, pairs_within, particle_areas, radial_flow,
+    region_stress, scalar_order, stress_profile, touching_pairs, viscous_flux,
+)
+from proliferate.contacts import ellipse_intersections, rounded_rect_contact
+from proliferate.engine import dynamics as D
+
+
+def test_perfect_alignment_and_random_angles():
+    assert channel_order(np.zeros(10), np.full(10, np.pi / 2), band=1) == pytest.approx(1.0)
+    assert channel_order(np.zeros(10), np.zeros(10), band=1) == pytest.approx(-1.0)
+    assert scalar_order(np.full(7, 0.3)) == pytest.approx(1.0)
+    assert np.allclose(nematic_tensor([0.0, np.pi]), [[1, 0], [0, -1]])
+    rng = np.random.default_rng(0)
+    N = 200
+    xi2 = [scalar_order(rng.uniform(0, 2 * np.pi, N)) ** 2 for _ in range(2000)]
+    assert np.mean(xi2) * N == pytest.approx(1.0, rel=0.06)  # E[xi^2] = 1/N exactly
+
+
+def _naive_correlation(x, y, theta, edges, period=None):
+    sums = np.zeros(len(edges) - 1)
+    cnt = np.zeros(len(edges) - 1)
+    for i in range(len(x)):
+        for j in range(i + 1, len(x)):
+            dx = x[j] - x[i]
+            if period:
+                dx -= period * np.round(dx / period)
+            d = np.hypot(dx, y[j] - y[i])
+            k = np.searchsorted(edges, d, side="right") - 1
+            if 0 <= k < len(edges) - 1:
+                sums[k] += np.cos(2 * (theta[i] - theta[j]))
+                cnt[k] += 1
+    with np.errstate(invalid="ignore"):
+        return np.where(cnt > 0, sums / np.maximum(cnt, 1), np.nan), cnt
+
+
+@pytest.mark.parametrize("period", [None, 20.0, 9.0])
+def test_correlation_matches_naive_all_pairs(period):
+    rng = np.random.default_rng(1)
+    n = 300
+    x = rng.uniform(-10, 10, n) if period is None else rng.uniform(-period / 2, period / 2, n)
+    y = rng.uniform(-10, 10, n)
+    th = rng.uniform(0, np.pi, n)
+    edges = np.linspace(0, 4.0, 9)
+    c, cnt = orientation_correlation(x, y, th, edges, period_x=period)
+    cn, cntn = _naive_correlation(x, y, th, edges, period)
+    assert np.array_equal(cnt, cntn)
+    assert np.allclose(c, cn, equal_nan=True, atol=1e-12)
+
+
+def test_rotating_director_gives_the_bessel_correlation():
+    """phi(x) = q x: c(r) = <cos(2 q r cos a)>_a = J0(2 q r) for isotropic pair directions."""
+    rng = np.random.default_rng(2)
+    P, Ly, n = 40.0, 400.0, 8000
+    q = np.pi * 4 / P  # periodic director field
+    x = rng.uniform(-P / 2, P / 2, n)
+    y = rng.uniform(-Ly / 2, Ly / 2, n)
+    edges = np.linspace(0.25, 6.0, 24)
+    c, cnt = orientation_correlation(x, y, q * x, edges, period_x=P)
+    r = 0.5 * (edges[1:] + edges[:-1])
+    # bin average of J0 over the annulus (weight r)
+    rr = np.linspace(edges[0], edges[-1], 2301)
+    expect = [np.average(j0(2 * q * rr[(rr >= a) & (rr < b)]), weights=rr[(rr >= a) & (rr < b)])
+              for a, b in zip(edges[:-1], edges[1:])]
+    assert np.allclose(c, expect, atol=0.03)
+
+
+@pytest.mark.parametrize("a,omega,mu", [(0.9, 0.6, 0.35), (0.7, 0.25, 1.0), (1.0, 1.2, 0.8)])
+def test_damped_oscillation_is_fitted_back_within_errors(a, omega, mu):
+    rng = np.random.default_rng(3)
+    r = np.linspace(0.5, 25, 60)
+    c = damped_oscillation(r, a, omega, mu) + rng.normal(0, 0.01, r.size)
+    fit = fit_damped_oscillation(r, c)
+    for key, true in (("a", a), ("omega", omega), ("mu", mu)):
+        assert abs(fit[key] - true) <= 4 * fit[f"{key}_err"] + 0.01 * abs(true), (key, fit)
+    assert 0 < fit["mu"] <= 1
+
+
+def test_fit_ignores_empty_bins_and_needs_data():
+    r = np.linspace(0.5, 10, 20)
+    c = damped_oscillation(r, 0.8, 0.5, 1.0)
+    c[[3, 7]] = np.nan
+    assert fit_damped_oscillation(r, c)["mu"] == pytest.approx(1.0, abs=1e-3)
+    with pytest.raises(ValueError, match="four"):
+        fit_damped_oscillation(r[:3], c[:3])
+
+
+def test_radial_and_channel_flow_of_exact_fields():
+    rng = np.random.default_rng(4)
+    m = rng.uniform(-10, 10, (500, 2))
+    a, tau = 0.34, 0.2
+    x0, x1 = m - a * m * tau / 2, m + a * m * tau / 2
+    drvr, vdev = radial_flow(x0[:, 0], x0[:, 1], x1[:, 0], x1[:, 1], tau)
+    assert drvr == pytest.approx(a, rel=1e-12) and vdev == pytest.approx(0.0, abs=1e-12)
+    y0 = rng.uniform(-15, 15, 300)
+    lam = 0.6836
+    y1 = y0 * np.exp(lam * tau)
+    slope = channel_flow(y0, y1, tau)
+    assert slope == pytest.approx(2 / tau * np.tanh(lam * tau / 2), rel=1e-9)  # exact for the exponential flow
+
+
+def _rigid_fit_naive(xn, yn, vxn, vyn):
+    """U and Omega by lstsq on v_j = U + Omega z x (r_j - r_c)."""
+    cx, cy = xn.mean(), yn.mean()
+    A = np.zeros((2 * len(xn), 3))
+    A[0::2, 0] = 1
+    A[1::2, 1] = 1
+    A[0::2, 2] = -(yn - cy)
+    A[1::2, 2] = xn - cx
+    b = np.empty(2 * len(xn))
+    b[0::2], b[1::2] = vxn, vyn
+    sol = np.linalg.lstsq(A, b, rcond=None)[0]
+    return sol, cx, cy
+
+
+def test_local_velocity_matches_naive_least_squares_and_rigid_motion_is_zero():
+    rng = np.random.default_rng(5)
+    n, k = 200, 20
+    x, y = rng.uniform(0, 12, n), rng.uniform(0, 12, n)
+    th = rng.normal(0.3, 0.3, n)
+    vx, vy = rng.normal(size=n), rng.normal(size=n)
+    vp, vq, order = local_velocity_frame(x, y, vx, vy, th, k=k)
+    for i in rng.choice(n, 15, replace=False):
+        d = np.hypot(x - x[i], y - y[i])
+        nb = np.argsort(d, kind="stable")[1:k + 1]
+        (ux, uy, om), cx, cy = _rigid_fit_naive(x[nb], y[nb], vx[nb], vy[nb])
+        rel = np.array([vx[i] - ux + om * (y[i] - cy), vy[i] - uy - om * (x[i] - cx)])
+        phi = 0.5 * np.arctan2(np.sin(2 * th[nb]).mean(), np.cos(2 * th[nb]).mean())
+        nvec = np.array([np.cos(phi), np.sin(phi)])
+        assert vp[i] == pytest.approx(rel @ nvec, abs=1e-10)
+        assert vq[i] == pytest.approx(rel @ np.array([-nvec[1], nvec[0]]), abs=1e-10)
+        assert order[i] == pytest.approx(scalar_order(th[nb]), abs=1e-12)
+    # any rigid motion: zero relative velocity
+    U, Om = np.array([0.7, -1.3]), 0.45
+    rvx, rvy = U[0] - Om * y, U[1] + Om * x
+    vp, vq, _ = local_velocity_frame(x, y, rvx, rvy, th, k=k)
+    assert np.abs(vp).max() < 1e-10 and np.abs(vq).max() < 1e-10
+    # the same through a periodic side
+    vp, vq, _ = local_velocity_frame(np.mod(x, 10.0), y, U[0] + 0 * x, U[1] + Om * 0 * x, th, k=k, period_x=10.0)
+    assert np.abs(vp).max() < 1e-10 and np.abs(vq).max() < 1e-10
+
+
+def test_uniform_extension_gives_the_ratio_of_its_rates():
+    """v = e_par (r.n) n + e_perp (r.n_perp) n_perp: sqrt(<v_par^2>/<v_perp^2>) -> e_par/e_perp
+    (the rigid fit's spurious rotation is O(1/sqrt(k)); k = 60 keeps it below 1%)."""
+    rng = np.random.default_rng(6)
+    n = 6000
+    x, y = rng.uniform(0, 80, n), rng.uniform(0, 80, n)
+    t0 = 0.4
+    nv = np.array([np.cos(t0), np.sin(t0)])
+    pv = np.array([-nv[1], nv[0]])
+    e_par, e_perp = 1.0, 0.4
+    rn, rp = x * nv[0] + y * nv[1], x * pv[0] + y * pv[1]
+    vx = e_par * rn * nv[0] + e_perp * rp * pv[0]
+    vy = e_par * rn * nv[1] + e_perp * rp * pv[1]
+    vp, vq, order = local_velocity_frame(x, y, vx, vy, np.full(n, t0), k=60)
+    inner = (x > 10) & (x < 70) & (y > 10) & (y < 70)
+    ratio = np.sqrt(np.mean(vp[inner] ** 2) / np.mean(vq[inner] ** 2))
+    assert ratio == pytest.approx(e_par / e_perp, rel=0.03)
+    stats = local_velocity_statistics(vp, vq, order, a_e=1.5)
+    assert stats["top1"]["n"] == 60 and stats["low10"]["n"] == 600
+    assert viscous_flux(4.0, 1.0, 2.0) == pytest.approx(min(np.sqrt(2.0), np.sqrt(2.0)))
+
+
+def test_stress_of_two_particles_pressed_together():
+    cfg, ip, fp = arrays_for(dict(shape="rod", aspect=3.0, geometry="disk", disk_radius=20.0))
+    W = fp[D.F_WIDTH]
+    st = state([0.0, 0.0], [0.0, 0.9 * W], [0.0, 0.0], [0.5, 0.5])
+    f = forces(st, ip, fp)
+    area = 7.0
+    sxx, syy, sxy = region_stress(f["sxx"], f["syy"], f["sxy"], area)
+    F = f["fy"][1]  # force on the upper particle (pushed up)
+    assert F > 0
+    assert syy == pytest.approx(-F * 0.9 * W / area, rel=1e-12)
+    assert sxx == pytest.approx(0.0, abs=1e-12 * abs(syy))
+    s = channel_centre_stress(np.array([0.0, 0.9 * W]), f["sxx"], f["syy"], f["sxy"], channel_width=7.0, band=1.0)
+    assert s[1] == pytest.approx(syy * area / (7.0 * 2.0))  # both particles, band area 7 x 2
+    px, py = stress_profile(np.array([0.0, 0.9 * W]), f["sxx"], f["syy"], 7.0, [-1.0, 0.0, 1.0])
+    assert py.sum() * 7.0 == pytest.approx(syy * area)
+
+
+def test_packing_of_a_known_lattice():
+    corners = boxes("channel", 15.0, channel_width=30.0, channel_length=47.0)
+    assert len(corners) == 2 * 3
+    a_d = 2.0
+    g = np.full(4, 0.5)
+    L = (1 + g) * a_d * np.sqrt(2 / a_d) / 2
+    A = particle_areas(L, "ellipse", a_d)
+    xs, ys = np.meshgrid(np.arange(-14.5, 15, 3.0), np.arange(-22.5, 22.6, 3.0))  # 10 x 16 grid
+    x, y = xs.ravel(), ys.ravel()
+    areas = np.full(x.size, A[0])
+    th = np.where(np.arange(x.size) % 2 == 0, 0.0, np.pi / 2)
+    phi, xi, count = box_packing(x, y, th, areas, corners)
+    assert np.all(count == 25)  # 5 x 5 lattice sites per 15 x 15 box
+    assert np.allclose(phi, 25 * A[0] / 225)
+    # disk: grid aligned on the centre; R = 30 holds the four boxes around it and no more
+    dcorners = boxes("disk", 15.0, disk_radius=30.0)
+    assert sorted(map(tuple, dcorners)) == [(-15, -15), (-15, 0), (0, -15), (0, 0)]
+    assert len(boxes("disk", 15.0, disk_radius=34.0)) == 12  # (15, 30) reaches r = 33.5
+
+
+def _naive_touching(x, y, th, L, shape, a_d):
+    W = np.sqrt(2 / a_d)
+    rc = min(1, a_d / 2) * W / 2
+    out = set()
+    for i in range(len(x)):
+        for j in range(i + 1, len(x)):
+            if shape == "rod":
+                sd, _, _ = rounded_rect_contact((x[i], y[i], th[i], L[i], W, rc), (x[j], y[j], th[j], L[j], W, rc))
+                hit = sd < 2 * rc
+            else:
+                e1, e2 = (x[i], y[i], L[i] / 2, W / 2, th[i]), (x[j], y[j], L[j] / 2, W / 2, th[j])
+                hit = len(ellipse_intersections(e1, e2)) > 0
+            if hit:
+                out.add((i, j))
+    return out
+
+
+@pytest.mark.parametrize("shape", ["rod", "ellipse"])
+def test_touching_pairs_match_naive(shape):
+    rng = np.random.default_rng(7)
+    a_d = 2.5
+    n = 150
+    x, y = rng.uniform(0, 12, n), rng.uniform(0, 12, n)
+    th = rng.uniform(0, np.pi, n)
+    L = (1 + rng.uniform(0, 1, n)) * a_d * np.sqrt(2 / a_d) / 2
+    i, j = touching_pairs(x, y, th, L, shape, a_d)
+    got = {(min(a, b), max(a, b)) for a, b in zip(i, j)}
+    assert got == _naive_touching(x, y, th, L, shape, a_d) and len(got) > 20
+    assert np.allclose(folded_angle_deg([0.1, 3.0, 1.0], [0.1 + np.pi, 0.0, 1.0 + np.pi / 2]), [0.0, np.degrees(np.pi - 3.0), 90.0])
