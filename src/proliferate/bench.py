@@ -88,3 +88,36 @@ def bench_engine(shape="rod", a_d=4.0, n=10_000, steps=50, threads=0, packing=0.
         "contacts_per_particle": float(counters[D.C_CONTACTS] - contacts0) / (done * n),
         "status": int(status),
     }
+
+
+def bench_analysis(n=10_000, seed=0):
+    """Seconds per call of each analysis function on one frame of n packed rods."""
+    from . import analysis as A
+
+    x, y, th, g, box_w, box_h, _phi = dense_pack("rod", 2.0, n, seed)
+    rng = np.random.default_rng(seed)
+    th = th + rng.normal(0, 0.3, n)
+    W = width_from_aspect(2.0)
+    L = (1 + g) * 2.0 * W / 2
+    vx, vy = rng.normal(size=n), rng.normal(size=n)
+    s = rng.normal(size=n)
+    corners = A.boxes("channel", 15.0, channel_width=box_w, channel_length=box_h)
+    areas = A.particle_areas(L, "rod", 2.0)
+    r_edges = np.linspace(0, 12, 25)
+    calls = {
+        "scalar_order": lambda: A.scalar_order(th),
+        "channel_order": lambda: A.channel_order(y, th, 5.0),
+        "channel_centre_stress": lambda: A.channel_centre_stress(y, s, s, s, box_w, 5.0),
+        "radial_flow": lambda: A.radial_flow(x, y, x + 0.01 * vx, y + 0.01 * vy, 0.2),
+        "touching_pairs": lambda: A.touching_pairs(x, y, th, L, "rod", 2.0, period_x=box_w),
+        "orientation_correlation": lambda: A.orientation_correlation(x, y, th, r_edges, period_x=box_w),
+        "box_packing": lambda: A.box_packing(x, y, th, areas, corners, period_x=box_w),
+        "local_velocity_frame": lambda: A.local_velocity_frame(x, y, vx, vy, th, k=20, period_x=box_w),
+    }
+    out = {}
+    for name, fn in calls.items():
+        fn()  # compile / warm
+        t0 = time.perf_counter()
+        fn()
+        out[name] = time.perf_counter() - t0
+    return {"n_particles": n, "seconds": out}

@@ -48,6 +48,13 @@ def _bench_contacts(args):
     return 0
 
 
+def _bench_analysis(args):
+    from .bench import bench_analysis
+
+    print(json.dumps(bench_analysis(args.particles)))
+    return 0
+
+
 def _params(args):
     from .config import markdown_table
 
@@ -93,6 +100,10 @@ def build_parser():
     c = sub.add_parser("bench-contacts", help="nanoseconds per pair of each contact kernel (prints JSON lines)")
     c.add_argument("--pairs", type=int, default=200_000)
     c.set_defaults(func=_bench_contacts)
+
+    a = sub.add_parser("bench-analysis", help="seconds per call of each analysis function on one frame (prints JSON)")
+    a.add_argument("--particles", type=int, default=10_000)
+    a.set_defaults(func=_bench_analysis)
 
     q = sub.add_parser("params", help="list every config key with its default and meaning")
     q.add_argument("--markdown", action="store_true", help="as the table in docs/model.md")

@@ -8,6 +8,7 @@ from .order import channel_order, director, nematic_tensor, scalar_order
 from .packing import box_packing, boxes, particle_areas
 from .pairs import folded_angle_deg, pair_angle_histogram, touching_pairs
 from .stress import channel_centre_stress, region_stress, stress_profile
+from .trajectory import frame_velocities, lagged_pairs
 
 __all__ = [
     "nematic_tensor", "scalar_order", "director", "channel_order",
@@ -17,4 +18,5 @@ __all__ = [
     "orientation_correlation", "pairs_within", "fit_damped_oscillation", "damped_oscillation",
     "boxes", "box_packing", "particle_areas",
     "local_velocity_frame", "local_velocity_statistics", "viscous_flux",
+    "lagged_pairs", "frame_velocities",
 ]
