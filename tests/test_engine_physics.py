@@ -111,13 +111,47 @@ def test_periodic_images_interact_across_the_channel_side():
         assert np.allclose(fa[key], fb[key], rtol=1e-9, atol=1e-12), key
 
 
-def test_hard_walls_push_back():
-    cfg, ip, fp = arrays_for(dict(shape="ellipse", aspect=2.0, geometry="channel", channel_width=12.0,
+@pytest.mark.parametrize("shape", ["rod", "ellipse"])
+def test_hard_walls_push_back(shape):
+    cfg, ip, fp = arrays_for(dict(shape=shape, aspect=2.0, geometry="channel", channel_width=12.0,
                                   channel_walls=True))
     W = fp[D.F_WIDTH]
-    st = state([6.0 - 0.4 * W, -6.0 + 0.4 * W], [0.0, 3.0], [np.pi / 2, 0.3], [0.5, 0.5])
+    st = state([6.0 - 0.4 * W, -6.0 + 0.4 * W, 0.0], [0.0, 3.0, -3.0], [np.pi / 2, 0.3, 0.0], [0.5, 0.5, 0.5])
     f = forces(st, ip, fp)
-    assert f["fx"][0] < 0 < f["fx"][1]
+    assert f["fx"][0] < 0 < f["fx"][1] and f["fx"][2] == 0.0
+    # a particle standing straight against the wall feels no torque
+    assert abs(f["tau"][0]) < 1e-9 * abs(f["fx"][0])
+
+
+def _relaxed_positions(integrator, dt, shape, t_end):
+    cfg, ip, fp = arrays_for(dict(shape=shape, aspect=3.0, geometry="disk", disk_radius=20.0,
+                                  growth_rate_min=1e-9, growth_rate_max=2e-9, integrator=integrator,
+                                  step_control="fixed", dt_fixed=dt, rod_stiffness=2e4, ellipse_stiffness=200.0))
+    W = fp[D.F_WIDTH]
+    st = state([0.0, 0.3, -0.8], [0.0, 0.7 * W, 0.4], [0.0, 0.2, 1.2], [0.5, 0.3, 0.7])
+    status, t, counters, _ = advance(st, t_end, ip, fp)
+    assert status == D.OK
+    return np.concatenate([st["x"][:3], st["y"][:3], st["th"][:3]]), counters[D.C_CONTACTS]
+
+
+# The chord law (F ~ sqrt(depth)) lets a contact open in finite time, a kink in the
+# trajectory that costs every integrator its order; rods (F ~ depth^1.5) relax
+# smoothly (a contact may open, the force is C^1 there).  So the ellipse window is short
+# enough for its contacts to stay closed (the contact count per step is checked).
+@pytest.mark.parametrize("shape,t_end,dts", [("rod", 0.02, (2e-4, 1e-4)), ("ellipse", 4e-4, (2e-5, 1e-5))])
+def test_euler_is_first_and_heun_second_order(shape, t_end, dts):
+    ref, _ = _relaxed_positions("heun", dts[1] / 100, shape, t_end)
+    err = {}
+    for k in ("euler", "heun"):
+        err[k] = []
+        for dt in dts:
+            pos, contacts = _relaxed_positions(k, dt, shape, t_end)
+            if shape == "ellipse":  # same number of contacts every step
+                assert contacts % round(t_end / dt) == 0
+            err[k].append(np.abs(pos - ref).max())
+    assert err["euler"][0] / err["euler"][1] == pytest.approx(2.0, rel=0.25)
+    assert err["heun"][0] / err["heun"][1] == pytest.approx(4.0, rel=0.3)
+    assert err["heun"][1] < err["euler"][1]
 
 
 def test_mobilities_match_polygon_moments():

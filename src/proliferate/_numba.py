@@ -4,6 +4,9 @@
 * On-disk caching, keyed by a hash of the package's source files: numba only checks the
   timestamp of a kernel's own file, so a change in a helper in another module would
   otherwise leave a stale compiled kernel.  Any source edit selects a fresh cache dir.
+* Parallel kernels, and every kernel that calls one, are never cached: a cached caller
+  of a ``parallel=True`` function segfaults when loaded from the cache (numba issue
+  #8578, open in 0.68; seen here).  Mark such callers ``jit(calls_parallel=True)``.
 * ``PROLIFERATE_NUMBA_CACHE=0`` turns caching off; ``NUMBA_CACHE_DIR`` moves it.
 """
 
@@ -33,7 +36,8 @@ if CACHE:
     numba.config.CACHE_DIR = os.path.join(_base, source_hash())
 
 
-def jit(*args, **kwargs):
-    """``numba.njit`` with the project's cache policy."""
-    kwargs.setdefault("cache", CACHE)
+def jit(*args, calls_parallel=False, **kwargs):
+    """``numba.njit`` with the project's cache policy (see the module docstring)."""
+    cacheable = CACHE and not kwargs.get("parallel", False) and not calls_parallel
+    kwargs.setdefault("cache", cacheable)
     return numba.njit(*args, **kwargs)

@@ -167,7 +167,7 @@ def wall_force(shape, xi, yi, ci, si, hx, hy, rc, stiffness, wall_x):
     return fx_tot, tau, sxx, sxy, meas
 
 
-@jit()
+@jit(calls_parallel=True)
 def compute_forces(n, ip, fp, x, y, L, c, s, hx, hy, rb, fx, fy, tau, sxx, syy, sxy, counters, count):
     """Net force, torque and virial of every particle; returns (max measure, i, j)."""
     shape = ip[I_SHAPE]
@@ -238,7 +238,7 @@ def compute_forces(n, ip, fp, x, y, L, c, s, hx, hy, rb, fx, fy, tau, sxx, syy, 
     return worst, wi, wj
 
 
-@jit()
+@jit(calls_parallel=True)
 def _velocities(n, ip, fp, x, y, th, g, w, counters, count):
     """Geometry, forces and velocities at the given state; w holds the work arrays."""
     L, c, s, hx, hy, rb, mut, mur, fx, fy, tau, sxx, syy, sxy, vx, vy, om = w
@@ -267,7 +267,7 @@ def work_arrays(cap):
             np.empty(cap), np.empty(cap))
 
 
-@jit()
+@jit(calls_parallel=True)
 def snapshot_virial(n, ip, fp, x, y, th, g):
     """Per-particle virial (sxx, syy, sxy) of the current state."""
     w = work_arrays(max(n, 1))
@@ -276,7 +276,7 @@ def snapshot_virial(n, ip, fp, x, y, th, g):
     return w[11][:n].copy(), w[12][:n].copy(), w[13][:n].copy()
 
 
-@jit()
+@jit(calls_parallel=True)
 def advance(n, x, y, th, g, gam, ids, next_id, t, t_target, ip, fp, counters):
     """Step from ``t`` until ``t_target`` (reached exactly) or until something stops it.
 
