@@ -136,9 +136,9 @@ def _relaxed_positions(integrator, dt, shape, t_end):
 
 # The chord law (F ~ sqrt(depth)) lets a contact open in finite time, a kink in the
 # trajectory that costs every integrator its order; rods (F ~ depth^1.5) relax
-# smoothly (a contact may open, the force is C^1 there).  So the ellipse window is short
-# enough for its contacts to stay closed (the contact count per step is checked).
-@pytest.mark.parametrize("shape,t_end,dts", [("rod", 0.02, (2e-4, 1e-4)), ("ellipse", 4e-4, (2e-5, 1e-5))])
+# smoothly, but contacts that open or close within the window still blur the order.
+# So the window is short enough for every contact to stay as it is (checked).
+@pytest.mark.parametrize("shape,t_end,dts", [("rod", 4e-4, (2e-5, 1e-5)), ("ellipse", 4e-4, (2e-5, 1e-5))])
 def test_euler_is_first_and_heun_second_order(shape, t_end, dts):
     ref, _ = _relaxed_positions("heun", dts[1] / 100, shape, t_end)
     err = {}
@@ -146,8 +146,7 @@ def test_euler_is_first_and_heun_second_order(shape, t_end, dts):
         err[k] = []
         for dt in dts:
             pos, contacts = _relaxed_positions(k, dt, shape, t_end)
-            if shape == "ellipse":  # same number of contacts every step
-                assert contacts % round(t_end / dt) == 0
+            assert contacts % round(t_end / dt) == 0  # same number of contacts every step
             err[k].append(np.abs(pos - ref).max())
     assert err["euler"][0] / err["euler"][1] == pytest.approx(2.0, rel=0.25)
     assert err["heun"][0] / err["heun"][1] == pytest.approx(4.0, rel=0.3)
