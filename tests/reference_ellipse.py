@@ -65,9 +65,29 @@ def as_float(points):
     return np.array([[float(x), float(y)] for x, y in points]).reshape(-1, 2)
 
 
-def ulp_perturbed(e, rng):
-    """The ellipse with each input moved by one ulp in a random direction."""
-    return tuple(float(np.nextafter(v, np.inf if rng.random() < 0.5 else -np.inf)) for v in e)
+def ulp_neighbours(e1, e2):
+    """Every input pair with one of the ten numbers moved by one ulp up or down."""
+    base = list(e1) + list(e2)
+    for k, v in enumerate(base):
+        if v == 0.0:
+            continue  # the ulp of an exact zero says nothing about the problem's scale
+        for direction in (np.inf, -np.inf):
+            p = list(base)
+            p[k] = float(np.nextafter(v, direction))
+            yield tuple(p[:5]), tuple(p[5:])
+
+
+def ulp_spread(e1, e2, ref):
+    """Largest move of the true points when one input moves by one ulp (inf if the count
+    changes: the problem is then not posed to float64 precision)."""
+    spread = 0.0
+    with mp.workdps(DPS):
+        for p1, p2 in ulp_neighbours(e1, e2):
+            pref = as_float(_points_on_first(p1, p2))
+            if len(pref) != len(ref):
+                return np.inf
+            spread = max(spread, _match_error(pref, ref))
+    return spread
 
 
 def _match_error(ours, ref):
@@ -77,40 +97,35 @@ def _match_error(ours, ref):
     return max(float(np.min(np.hypot(*(ours - r).T))) for r in ref)
 
 
-def evaluate_case(e1, e2, solver, rng, reference=None):
+def _shortest_chord(points):
+    out = np.inf
+    for i in range(len(points)):
+        for j in range(i + 1, len(points)):
+            out = min(out, float(np.hypot(*(points[i] - points[j]))))
+    return out
+
+
+def evaluate_case(e1, e2, solver, rng=None, reference=None):
     """Judge ``solver(e1, e2) -> (k, 2) points`` on one pair against the reference.
 
-    Returns a dict: ``count_ok`` (count right, or exempt because the true chord is below
-    1e-7 of the size), ``even``, ``exempt``, ``error`` (largest point error), ``tol``
-    (allowed error: 16x the one-ulp input spread plus 16 eps of the size and position).
+    Returns a dict: ``even``; ``exempt`` (a chord below 1e-7 of the size, true or
+    returned: near-tangency, where the issue allows either count); ``count_ok``;
+    ``error`` (largest point error), ``spread`` (largest move of the true points under a
+    one-ulp change of any single input) and ``tol = 16 spread + 16 eps (size + position)``;
+    ``points_ok``.
     """
     ref = as_float(reference_points(e1, e2)) if reference is None else reference
     size = max(e1[2], e1[3], e2[2], e2[3])
     pos = max(abs(e1[0]), abs(e1[1]), abs(e2[0]), abs(e2[1]))
-    # shortest chord between neighbouring true points decides the exemption
-    shortest = np.inf
-    if len(ref) >= 2:
-        for i in range(len(ref)):
-            for j in range(i + 1, len(ref)):
-                shortest = min(shortest, float(np.hypot(*(ref[i] - ref[j]))))
-    exempt = shortest < 1e-7 * size
     ours = np.asarray(solver(e1, e2), dtype=float).reshape(-1, 2)
+    exempt = min(_shortest_chord(ref), _shortest_chord(ours)) < 1e-7 * size
     out = {"n_ref": len(ref), "n": len(ours), "even": len(ours) % 2 == 0, "exempt": exempt}
     out["count_ok"] = exempt or len(ours) == len(ref)
+    out["error"], out["tol"], out["spread"] = 0.0, np.inf, 0.0
     if len(ours) == len(ref) and len(ref) > 0 and not exempt:
-        spread = 0.0
-        for _ in range(2):
-            p1 = ulp_perturbed(e1, rng)
-            p2 = ulp_perturbed(e2, rng)
-            pref = as_float(reference_points(p1, p2))
-            if len(pref) == len(ref):
-                spread = max(spread, _match_error(pref, ref))
+        spread = ulp_spread(e1, e2, ref)
         out["error"] = _match_error(ours, ref)
         out["tol"] = 16 * spread + 16 * np.finfo(float).eps * (size + pos)
         out["spread"] = spread
-    else:
-        out["error"] = 0.0
-        out["tol"] = np.inf
-        out["spread"] = 0.0
     out["points_ok"] = out["error"] <= out["tol"]
     return out

@@ -9,12 +9,12 @@ from proliferate.contacts import ellipse_force, ellipse_intersections
 from proliferate.contacts.adversarial import CATEGORIES, generate_cases, naive_intersections
 from reference_ellipse import as_float, evaluate_case, reference_points
 
-N_CASES = 30
+N_CASES = 40
 
 
 @functools.lru_cache(maxsize=None)
 def _cases_with_reference(category):
-    cases = generate_cases(category, N_CASES, seed=1)
+    cases = generate_cases(category, N_CASES, seed=1) + generate_cases(category, N_CASES // 2, seed=11)
     return [(e1, e2, as_float(reference_points(e1, e2))) for e1, e2 in cases]
 
 
