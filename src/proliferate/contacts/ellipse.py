@@ -28,6 +28,7 @@ chord of such a configuration is below ~1e-8 of the size.
 
 import numpy as np
 from .._numba import jit
+from .frames import relative_pose, rotate
 
 N_SAMPLES = 16
 _T = np.arange(N_SAMPLES) * (2.0 * np.pi / N_SAMPLES)
@@ -57,68 +58,6 @@ def _f(t, A, B, C, D, E):
     return f, df, d2f
 
 
-@jit()
-def _polish_root(lo, hi, flo, fhi, A, B, C, D, E):
-    """Root of f in [lo, hi] (f(lo) and f(hi) on opposite sides of 0), Newton + bisection."""
-    neg_lo = flo < 0.0
-    t = lo + (hi - lo) * flo / (flo - fhi)
-    if not (lo < t < hi):
-        t = 0.5 * (lo + hi)
-    for _ in range(60):
-        f, df, _d2 = _f(t, A, B, C, D, E)
-        if f == 0.0:
-            return t
-        if (f < 0.0) == neg_lo:
-            lo = t
-        else:
-            hi = t
-        tol = 2.0 * _EPS * max(abs(t), 1.0)
-        if df != 0.0:
-            step = f / df
-            if abs(step) <= tol:  # converged: the Newton step is below one ulp or so
-                return t - step
-            tn = t - step
-        else:
-            tn = 0.5 * (lo + hi)
-        if not (lo < tn < hi):
-            tn = 0.5 * (lo + hi)
-        if hi - lo <= tol:
-            return tn
-        t = tn
-    return t
-
-
-@jit()
-def _polish_extremum(lo, hi, dlo, dhi, A, B, C, D, E):
-    """Root of f' in [lo, hi] (f'(lo), f'(hi) of opposite sign)."""
-    neg_lo = dlo < 0.0
-    t = lo + (hi - lo) * dlo / (dlo - dhi)
-    if not (lo < t < hi):
-        t = 0.5 * (lo + hi)
-    for _ in range(60):
-        _f0, df, d2f = _f(t, A, B, C, D, E)
-        if df == 0.0:
-            return t
-        if (df < 0.0) == neg_lo:
-            lo = t
-        else:
-            hi = t
-        tol = 4.0 * _EPS * max(abs(t), 1.0)
-        if d2f != 0.0:
-            step = df / d2f
-            if abs(step) <= tol:
-                return t - step
-            tn = t - step
-        else:
-            tn = 0.5 * (lo + hi)
-        if not (lo < tn < hi):
-            tn = 0.5 * (lo + hi)
-        if hi - lo <= tol:
-            return tn
-        t = tn
-    return t
-
-
 # Below this angular span a chord's two ends are re-solved relative to the extremum
 # between them, so that its midpoint and direction stay accurate to the float64 floor
 # even when the ends themselves are ill-conditioned (near tangency).
@@ -142,36 +81,54 @@ def _g(te, u, A, B, C, D):
     return g, dg
 
 
+# what _newton solves: f = 0, f' = 0, or f(te + u) - f(te) = target (for u)
+ROOT, EXTREMUM, OFFSET = 0, 1, 2
+
+
+@jit(inline="always")
+def _residual(mode, t, A, B, C, D, E, te, target):
+    """The function whose zero ``_newton`` seeks, and its derivative."""
+    if mode == OFFSET:
+        g, dg = _g(te, t, A, B, C, D)
+        return g - target, dg
+    f, df, d2f = _f(t, A, B, C, D, E)
+    if mode == ROOT:
+        return f, df
+    return df, d2f
+
+
 @jit()
-def _solve_offset(te, target, lo, hi, A, B, C, D):
-    """Offset u in [lo, hi] with g(u) = target, g(lo) - target and g(hi) - target of
-    opposite sign; safeguarded Newton."""
-    glo, _ = _g(te, lo, A, B, C, D)
-    neg_lo = glo - target < 0.0
-    u = 0.5 * (lo + hi)
+def _newton(mode, lo, hi, rlo, rhi, A, B, C, D, E, te=0.0, target=0.0):
+    """Zero in [lo, hi] of the residual ``mode`` (values rlo, rhi of opposite sign at the
+    ends): Newton from the regula-falsi point, bisection whenever a step would leave
+    the bracket; stops once a Newton step is below about one ulp."""
+    neg_lo = rlo < 0.0
+    t = lo + (hi - lo) * rlo / (rlo - rhi)
+    if not (lo < t < hi):
+        t = 0.5 * (lo + hi)
+    ulps = 2.0 if mode == ROOT else 4.0
     for _ in range(60):
-        g, dg = _g(te, u, A, B, C, D)
-        r = g - target
+        r, dr = _residual(mode, t, A, B, C, D, E, te, target)
         if r == 0.0:
-            return u
+            return t
         if (r < 0.0) == neg_lo:
-            lo = u
+            lo = t
         else:
-            hi = u
-        tol = 2.0 * _EPS * abs(u)
-        if dg != 0.0:
-            step = r / dg
+            hi = t
+        tol = ulps * _EPS * (abs(t) if mode == OFFSET else max(abs(t), 1.0))
+        if dr != 0.0:
+            step = r / dr
             if abs(step) <= tol:
-                return u - step
-            un = u - step
+                return t - step
+            tn = t - step
         else:
-            un = 0.5 * (lo + hi)
-        if not (lo < un < hi):
-            un = 0.5 * (lo + hi)
+            tn = 0.5 * (lo + hi)
+        if not (lo < tn < hi):
+            tn = 0.5 * (lo + hi)
         if hi - lo <= tol:
-            return un
-        u = un
-    return u
+            return tn
+        t = tn
+    return t
 
 
 @jit()
@@ -192,11 +149,16 @@ def chord_midangle(ta, tb, A, B, C, D, E):
     _fb, dfb, _ = _f(tb, A, B, C, D, E)
     if not (dfa < 0.0 < dfb) and not (dfb < 0.0 < dfa):
         return 0.5 * (ta + tb), 0.5 * span
-    te = _polish_extremum(ta, tb, dfa, dfb, A, B, C, D, E)
+    te = _newton(EXTREMUM, ta, tb, dfa, dfb, A, B, C, D, E)
     fe, _d, _d2 = _f(te, A, B, C, D, E)
     target = -fe
-    um = _solve_offset(te, target, ta - te - 0.5 * span, 0.0, A, B, C, D)
-    up = _solve_offset(te, target, 0.0, tb - te + 0.5 * span, A, B, C, D)
+    lo = ta - te - 0.5 * span
+    hi = tb - te + 0.5 * span
+    # g - target is positive outside the chord and equals -target at u = 0
+    glo, _ = _g(te, lo, A, B, C, D)
+    ghi, _ = _g(te, hi, A, B, C, D)
+    um = _newton(OFFSET, lo, 0.0, glo - target, -target, A, B, C, D, E, te, target)
+    up = _newton(OFFSET, 0.0, hi, -target, ghi - target, A, B, C, D, E, te, target)
     return te + 0.5 * (um + up), 0.5 * (up - um)
 
 
@@ -207,12 +169,7 @@ def circle_frame_coefficients(x1, y1, c1, s1, a1, b1, x2, y2, c2, s2, a2, b2):
     Ellipse i: centre (xi, yi), axis (ci, si) = (cos, sin) of theta_i, semi-axis ai along
     the axis and bi across it.
     """
-    wx = x2 - x1
-    wy = y2 - y1
-    dxr = c1 * wx + s1 * wy
-    dyr = -s1 * wx + c1 * wy
-    ux = c1 * c2 + s1 * s2  # cos(theta2 - theta1)
-    uy = c1 * s2 - s1 * c2  # sin(theta2 - theta1)
+    dxr, dyr, ux, uy = relative_pose(x1, y1, c1, s1, x2, y2, c2, s2)
     ia = 1.0 / (a2 * a2)
     ib = 1.0 / (b2 * b2)
     m11 = a1 * a1 * (ux * ux * ia + uy * uy * ib)
@@ -269,7 +226,7 @@ def circle_frame_roots(A, B, C, D, E, err, roots, entering):
         in1 = f1 < 0.0
         if in0 != in1:
             if n < 6:
-                roots[n] = _polish_root(t0, t1, fa, f1, A, B, C, D, E)
+                roots[n] = _newton(ROOT, t0, t1, fa, f1, A, B, C, D, E)
                 entering[n] = in1
             n += 1
             continue
@@ -280,13 +237,13 @@ def circle_frame_roots(A, B, C, D, E, err, roots, entering):
         # ... and end values close enough to zero for the curvature to reach it
         if min(sg * fa, sg * f1) > bow:
             continue
-        te = _polish_extremum(t0, t1, dfa, df1, A, B, C, D, E)
+        te = _newton(EXTREMUM, t0, t1, dfa, df1, A, B, C, D, E)
         fe, _d, _d2 = _f(te, A, B, C, D, E)
         if sg * fe < -err:
             if n < 5:
-                roots[n] = _polish_root(t0, te, fa, fe, A, B, C, D, E)
+                roots[n] = _newton(ROOT, t0, te, fa, fe, A, B, C, D, E)
                 entering[n] = not in0
-                roots[n + 1] = _polish_root(te, t1, fe, f1, A, B, C, D, E)
+                roots[n + 1] = _newton(ROOT, te, t1, fe, f1, A, B, C, D, E)
                 entering[n + 1] = in0
             n += 2
     if n > 6:
@@ -343,9 +300,7 @@ def ellipse_pair_geometry(x1, y1, c1, s1, a1, b1, x2, y2, c2, s2, a2, b2, roots,
 @jit(inline="always")
 def circle_to_world_offset(c1, s1, a1, b1, u, v):
     """Vector (u, v) of ellipse 1's circle frame, mapped to the world (no translation)."""
-    ex = a1 * u
-    ey = b1 * v
-    return c1 * ex - s1 * ey, s1 * ex + c1 * ey
+    return rotate(c1, s1, a1 * u, b1 * v)
 
 
 @jit()

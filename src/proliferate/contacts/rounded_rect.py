@@ -27,6 +27,7 @@ on 1), so that ``p1 - p2 = signed_distance * normal``.
 
 import numpy as np
 from .._numba import jit
+from .frames import relative_pose, rotate
 
 # Gaps between facing sides that differ by less than this (relative to the particle
 # size) count as equal in the closest-point rule: flat sides parallel to rounding.
@@ -116,6 +117,22 @@ def _incident_point(n_x, n_y, depth_axis_ext, ox, oy, oc, os_, ohx, ohy):
     tm = 0.5 * (lo + hi)
     tp = px * tx + py * ty
     return px + (tm - tp) * tx, py + (tm - tp) * ty
+
+
+@jit(inline="always")
+def _penetration_points(along_x, hxr, hyr, ox, oy, oc, os_, hxo, hyo):
+    """Contact of a penetrating frame with the reference face on axis x (``along_x``) or
+    y of the reference frame (coordinates of the reference frame; the other frame at
+    ``(ox, oy)`` with axes ``(oc, os_)``).  Returns the incident point, the point on the
+    reference face above it, and the face normal (from the reference towards the other).
+    """
+    if along_x:
+        nrx, nry, ext, face = _sgn(ox), 0.0, hyr, hxr
+    else:
+        nrx, nry, ext, face = 0.0, _sgn(oy), hxr, hyr
+    qx, qy = _incident_point(nrx, nry, ext, ox, oy, oc, os_, hxo, hyo)
+    off = face - (qx * nrx + qy * nry)
+    return qx, qy, qx + off * nrx, qy + off * nry, nrx, nry
 
 
 @jit(inline="always")
@@ -213,14 +230,8 @@ def frame_contact(x1, y1, c1, s1, hx1, hy1, x2, y2, c2, s2, hx2, hy2, reach):
 
     Returns ``(signed_distance, p1x, p1y, p2x, p2y, nx, ny)`` in world coordinates.
     """
-    # Work in frame 1's coordinates, relative to its centre (keeps far-from-origin
-    # coordinates from costing precision).
-    wx = x2 - x1
-    wy = y2 - y1
-    dx = c1 * wx + s1 * wy
-    dy = -s1 * wx + c1 * wy
-    c = c1 * c2 + s1 * s2  # cos(theta2 - theta1)
-    s = c1 * s2 - s1 * c2  # sin(theta2 - theta1)
+    # Work in frame 1's coordinates, relative to its centre.
+    dx, dy, c, s = relative_pose(x1, y1, c1, s1, x2, y2, c2, s2)
     ac = abs(c)
     as_ = abs(s)
 
@@ -234,43 +245,21 @@ def frame_contact(x1, y1, c1, s1, hx1, hy1, x2, y2, c2, s2, hx2, hy2, reach):
     omin = min(min(o0, o1), min(o2, o3))
 
     if omin > 0.0:
-        # Penetration: reference face on the axis of least overlap.
+        # Penetration: reference face on the axis of least overlap, in the reference
+        # frame's own coordinates; then back to frame-1 coordinates.
         if omin == o0 or omin == o1:
-            # reference frame 1; normal from 1 towards 2
-            if omin == o0:
-                nrx, nry, ext = _sgn(dx), 0.0, hy1
-                face = hx1
-            else:
-                nrx, nry, ext = 0.0, _sgn(dy), hx1
-                face = hy1
-            qx, qy = _incident_point(nrx, nry, ext, dx, dy, c, s, hx2, hy2)
-            # point on the reference face plane straight above the incident point
-            off = face - (qx * nrx + qy * nry)
-            rx = qx + off * nrx
-            ry = qy + off * nry
-            p1x, p1y, p2x, p2y = rx, ry, qx, qy
+            qx, qy, rx, ry, nrx, nry = _penetration_points(omin == o0, hx1, hy1, dx, dy, c, s, hx2, hy2)
+            p1x, p1y, p2x, p2y = rx, ry, qx, qy  # frame 1 is the reference
             nlx, nly = -nrx, -nry
         else:
-            # reference frame 2: express frame 1 in frame 2's coordinates
-            ox = -(c * dx + s * dy)
+            ox = -(c * dx + s * dy)  # frame 1's centre in frame 2's coordinates
             oy = -(-s * dx + c * dy)
-            if omin == o2:
-                nrx, nry, ext = _sgn(ox), 0.0, hy2
-                face = hx2
-            else:
-                nrx, nry, ext = 0.0, _sgn(oy), hx2
-                face = hy2
-            qx, qy = _incident_point(nrx, nry, ext, ox, oy, c, -s, hx1, hy1)
-            off = face - (qx * nrx + qy * nry)
-            rx = qx + off * nrx
-            ry = qy + off * nry
-            # back to frame-1 coordinates: v1 = d + R(c, s) v2
-            p1x = dx + c * qx - s * qy
-            p1y = dy + s * qx + c * qy
-            p2x = dx + c * rx - s * ry
-            p2y = dy + s * rx + c * ry
-            nlx = c * nrx - s * nry
-            nly = s * nrx + c * nry
+            qx, qy, rx, ry, nrx, nry = _penetration_points(omin == o2, hx2, hy2, ox, oy, c, -s, hx1, hy1)
+            # v1 = d + R(c, s) v2
+            p1x, p1y = rotate(c, s, qx, qy)
+            p2x, p2y = rotate(c, s, rx, ry)
+            p1x, p1y, p2x, p2y = p1x + dx, p1y + dy, p2x + dx, p2y + dy
+            nlx, nly = rotate(c, s, nrx, nry)
         sd = -omin
     else:
         # Disjoint (or touching): minimum over the vertex candidates.
@@ -303,13 +292,10 @@ def frame_contact(x1, y1, c1, s1, hx1, hy1, x2, y2, c2, s2, hx2, hy2, reach):
         sd = d
 
     # frame-1 coordinates -> world
-    P1x = x1 + c1 * p1x - s1 * p1y
-    P1y = y1 + s1 * p1x + c1 * p1y
-    P2x = x1 + c1 * p2x - s1 * p2y
-    P2y = y1 + s1 * p2x + c1 * p2y
-    Nx = c1 * nlx - s1 * nly
-    Ny = s1 * nlx + c1 * nly
-    return sd, P1x, P1y, P2x, P2y, Nx, Ny
+    P1x, P1y = rotate(c1, s1, p1x, p1y)
+    P2x, P2y = rotate(c1, s1, p2x, p2y)
+    Nx, Ny = rotate(c1, s1, nlx, nly)
+    return sd, x1 + P1x, y1 + P1y, x1 + P2x, y1 + P2y, Nx, Ny
 
 
 @jit(inline="always")
