@@ -9,9 +9,12 @@ configfile: "config/config.yaml"
 
 include: "workflow/rules/common.smk"
 include: "workflow/rules/simulate.smk"
+include: "workflow/rules/analyse.smk"
+include: "workflow/rules/figures.smk"
 
 
 rule all:
     input:
         all_trajectories(),
+        all_figures(),
     default_target: True

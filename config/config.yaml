@@ -7,3 +7,6 @@ grid:
 # Any key of `proliferate params` (defaults apply to the rest).
 simulation:
   t_end: 12.0
+analysis:
+  steady_state_from: 8.0  # frames from this time on enter the statistics
+  centre_band: 3.0        # half-width of the channel's central band

@@ -9,3 +9,6 @@ simulation:
   channel_width: 12.0
   channel_length: 12.0
   disk_radius: 6.0
+analysis:
+  steady_state_from: 1.0
+  centre_band: 2.0

@@ -36,6 +36,8 @@ def test_dry_run_of_the_default_config_plans_every_run(workdir):
     assert r.returncode == 0, r.stderr
     jobs = _jobs(r.stdout)
     assert jobs["simulate"] == 2 * 4 * 2 * 1 and jobs["compile_kernels"] == 1
+    assert jobs["channel_statistics"] == 2 * 4 and jobs["aggregate_channel"] == 1
+    assert jobs["fig2_channel_order_stress"] == 1
 
 
 def test_lint_is_clean():
@@ -60,3 +62,45 @@ def test_float_spellings_name_the_same_run(workdir, tmp_path):
     assert r.returncode == 0, r.stderr
     assert "rod_disk_ad1_seed0.nc" in r.stdout and "rod_disk_ad2.5_seed0.nc" in r.stdout
     assert _jobs(r.stdout)["simulate"] == 2
+
+
+TINY = """grid: {{shape: [rod], aspect: [{aspects}], geometry: [channel], seeds: [0]}}
+simulation: {{t_end: {t_end}, channel_width: 10.0, channel_length: 10.0}}
+analysis: {{steady_state_from: 0.5, centre_band: {band}}}
+"""
+
+
+def test_reruns_exactly_what_a_change_affects(workdir, tmp_path):
+    cfg = tmp_path / "tiny.yaml"
+    cfg.write_text(TINY.format(aspects="2", t_end=1.0, band=2.0))
+    r = subprocess.run(SNAKEMAKE + ["--cores", "2", "--configfile", str(cfg)], cwd=workdir, capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr[-3000:]
+    assert os.path.exists(os.path.join(workdir, "results/figures/fig2_channel_order_stress.png"))
+
+    def planned(**kw):
+        cfg.write_text(TINY.format(**{"aspects": "2", "t_end": 1.0, "band": 2.0, **kw}))
+        r = _dry(workdir, "--configfile", str(cfg))
+        assert r.returncode == 0, r.stderr
+        return _jobs(r.stdout)
+
+    assert planned() == {}  # unchanged: nothing to do
+    jobs = planned(band=1.5)  # analysis setting: statistics and downstream only
+    assert "simulate" not in jobs and jobs["channel_statistics"] == 1 and jobs["fig2_channel_order_stress"] == 1
+    jobs = planned(aspects="2, 3")  # one more a_d: one more simulation
+    assert jobs["simulate"] == 1 and jobs["channel_statistics"] == 1 and jobs["aggregate_channel"] == 1
+    jobs = planned(t_end=1.2)  # physics: the simulation again
+    assert jobs["simulate"] == 1
+    # editing the package re-runs the rules that use that part of it, and no others
+    def touch(rel):
+        with open(os.path.join(workdir, "src", "proliferate", rel), "a") as fh:
+            fh.write("\n# touched by a test\n")
+
+    touch("plots/fig2.py")
+    jobs = planned()
+    assert jobs.get("fig2_channel_order_stress") == 1
+    assert "simulate" not in jobs and "channel_statistics" not in jobs
+    touch("statistics.py")
+    jobs = planned()
+    assert jobs.get("channel_statistics") == 1 and "simulate" not in jobs
+    touch("engine/dynamics.py")
+    assert planned().get("simulate") == 1

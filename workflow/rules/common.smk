@@ -15,6 +15,16 @@ for _key in ("shape", "aspect", "geometry", "seed"):
         raise ValueError(f"config 'simulation': '{_key}' is set by the grid; put it under 'grid'")
 
 
+ANALYSIS_DEFAULTS = {"steady_state_from": 8.0, "centre_band": 3.0, "profile_bins": 12}
+ANALYSIS = dict(ANALYSIS_DEFAULTS, **(config.get("analysis") or {}))
+
+
+def analysis_params(wildcards=None):
+    """Analysis settings as sorted builtins (a params: entry: changing one re-runs the
+    statistics, aggregates and figures, not the simulations)."""
+    return {k: ANALYSIS[k] for k in sorted(ANALYSIS)}
+
+
 def fmt(value):
     """One spelling per number in paths: 1, 1.0 and 1.00 all become '1'."""
     return f"{float(value):g}"
@@ -39,6 +49,17 @@ def all_trajectories():
     return [f"results/runs/{run_name(*r)}.nc" for r in grid_runs()]
 
 
+def channel_stats():
+    return [f"results/stats/{run_name(*r)}.nc" for r in grid_runs() if r[1] == "channel"]
+
+
+def all_figures():
+    figs = []
+    if channel_stats():
+        figs += [f"results/figures/fig2_channel_order_stress.{ext}" for ext in ("png", "pdf")]
+    return figs
+
+
 def run_config(wildcards):
     """Every simulation parameter of one run, as sorted plain builtins (a params: entry,
     so that changing any of them re-runs exactly the runs it affects)."""
@@ -50,7 +71,18 @@ def run_config(wildcards):
     return {k: cfg[k] for k in sorted(cfg)}
 
 
-def package_sources():
-    """The package's source files: editing them re-runs the rules that use them."""
-    here = workflow.basedir
-    return sorted(glob.glob(os.path.join(here, "src", "proliferate", "**", "*.py"), recursive=True))
+# Which parts of the package each stage runs (a module, or a subpackage folder).
+ENGINE_SOURCES = ("__init__.py", "_numba.py", "config.py", "io.py", "shapes.py", "engine", "contacts")
+ANALYSIS_SOURCES = ENGINE_SOURCES + ("analysis", "statistics.py")
+PLOT_SOURCES = ("plots",)
+
+
+def package_sources(parts):
+    """Source files of the given parts of the package: editing one re-runs exactly the
+    rules that use it."""
+    root = os.path.join(workflow.basedir, "src", "proliferate")
+    files = []
+    for part in parts:
+        path = os.path.join(root, part)
+        files += glob.glob(os.path.join(path, "**", "*.py"), recursive=True) if os.path.isdir(path) else [path]
+    return sorted(files)

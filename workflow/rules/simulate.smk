@@ -4,7 +4,7 @@ rule compile_kernels:
     output:
         touch("results/.kernels_compiled"),
     input:
-        package_sources(),
+        package_sources(ENGINE_SOURCES),
     log:
         "logs/compile_kernels.log",
     conda:
@@ -17,7 +17,7 @@ rule simulate:
     output:
         "results/runs/{shape}_{geometry}_ad{aspect}_seed{seed}.nc",
     input:
-        src=package_sources(),
+        src=package_sources(ENGINE_SOURCES),
         compiled="results/.kernels_compiled",
     params:
         cfg=run_config,

@@ -28,3 +28,10 @@ properties:
   simulation:
     description: keys of `proliferate params`; checked by proliferate.config.validate
     type: object
+  analysis:
+    type: object
+    additionalProperties: false
+    properties:
+      steady_state_from: {type: number, minimum: 0, description: "time from which frames enter the statistics"}
+      centre_band: {type: number, exclusiveMinimum: 0, description: "half-width of the central band of the channel"}
+      profile_bins: {type: integer, minimum: 1, description: "bins of the sigma_yy(y) profile"}

@@ -1,0 +1,31 @@
+rule channel_statistics:
+    output:
+        "results/stats/{shape}_channel_ad{aspect}_seed{seed}.nc",
+    input:
+        traj="results/runs/{shape}_channel_ad{aspect}_seed{seed}.nc",
+        src=package_sources(ANALYSIS_SOURCES),
+    params:
+        analysis=analysis_params,
+    wildcard_constraints:
+        shape="rod|ellipse",
+        seed=r"\d+",
+    log:
+        "logs/channel_statistics/{shape}_ad{aspect}_seed{seed}.log",
+    conda:
+        "../envs/proliferate.yaml"
+    script:
+        "../scripts/channel_statistics.py"
+
+
+rule aggregate_channel:
+    output:
+        "results/aggregates/channel.nc",
+    input:
+        stats=channel_stats(),
+        src=package_sources(("statistics.py",)),
+    log:
+        "logs/aggregate_channel.log",
+    conda:
+        "../envs/proliferate.yaml"
+    script:
+        "../scripts/aggregate_channel.py"

@@ -1,0 +1,16 @@
+rule fig2_channel_order_stress:
+    output:
+        report(
+            multiext("results/figures/fig2_channel_order_stress", ".png", ".pdf"),
+            caption="../report/fig2.rst",
+            category="Figures",
+        ),
+    input:
+        channel="results/aggregates/channel.nc",
+        src=package_sources(PLOT_SOURCES),
+    log:
+        "logs/figures/fig2.log",
+    conda:
+        "../envs/proliferate.yaml"
+    script:
+        "../scripts/fig2.py"
