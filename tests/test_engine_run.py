@@ -64,6 +64,15 @@ def test_killed_run_resumes_to_the_identical_file(tmp_path):
     assert r.returncode == 0 and "nothing to do" in r.stderr
 
 
+def test_existing_output_of_another_config_is_refused(tmp_path):
+    out = str(tmp_path / "y.nc")
+    Run(dict(SMALL, t_end=0.3), out).run()
+    with pytest.raises(SimulationError, match="different configuration"):
+        Run(dict(SMALL, t_end=0.3, seed=5), out).run()
+    Run(dict(SMALL, t_end=0.3, seed=5), out).run(restart=True)
+    assert read_trajectory(out).config["seed"] == 5
+
+
 def test_checkpoint_of_another_config_is_refused(tmp_path):
     out = str(tmp_path / "x.nc")
     run = Run(dict(SMALL, t_end=0.5), out)

@@ -310,7 +310,19 @@ class Run:
             if os.path.exists(self.out):
                 os.remove(self.out)
         if os.path.exists(self.out) and not os.path.exists(self.parts):
-            log.info("%s exists; nothing to do (pass --restart to run again)", self.out)
+            from ..io import read_trajectory
+
+            existing = read_trajectory(self.out)
+            if existing.attrs.get("config") != self.physics:
+                raise SimulationError(
+                    f"{self.out} exists and was made with a different configuration; "
+                    "pass --restart to replace it or choose another --out"
+                )
+            if not existing.complete:
+                log.warning("%s exists but is incomplete (%s); pass --restart to run again",
+                            self.out, existing.attrs.get("error", ""))
+            else:
+                log.info("%s exists; nothing to do (pass --restart to run again)", self.out)
             return self.out
         resumed = self._resume()
         if resumed is None:
