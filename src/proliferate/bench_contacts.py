@@ -1,9 +1,12 @@
 """Nanoseconds per pair for each contact kernel, measured inside numba on one thread.
 
-Pairs are drawn like the neighbour candidates the engine sees: particles of a growing
-population (``g`` uniform) placed at random relative orientations, with centre
-distances spread so that about 60% overlap by up to a few percent of the width and the
-rest are near misses inside the bounding-circle cutoff.
+Two pair distributions, particles of a growing population (``g`` uniform) at random
+relative orientations:
+
+* ``touching``: centre distances 0.6-1.15 of a typical reach, nearly all in contact
+  (the cost of a contact);
+* ``candidates``: centre distances uniform over the disk of the two bounding radii,
+  which is what the cell lists hand the kernels (most are rejected early).
 """
 
 import json
@@ -14,19 +17,24 @@ from ._numba import jit
 
 from .contacts.forces import ellipse_pair_force, rod_pair_force
 from .contacts.rounded_rect import frame_half_extents
-from .shapes import rod_corner_radius, width_from_aspect
+from .shapes import bounding_radius, rod_corner_radius, width_from_aspect
 
 
-def _pairs(n, a_d, seed, shape):
+def _pairs(n, a_d, seed, shape, mix="touching"):
     rng = np.random.default_rng(seed)
     W = width_from_aspect(a_d)
     g = rng.uniform(0, 1, (2, n))
     L = (1 + g) * a_d * W / 2
     th = rng.uniform(0, 2 * np.pi, (2, n))
-    # centre distance: between 0.6 and 1.1 of the sum of "radii" along the line
     phi = rng.uniform(0, 2 * np.pi, n)
-    reach = 0.25 * (L[0] + L[1] + 2 * W) / 2
-    d = reach * rng.uniform(0.6, 1.15, n)
+    if mix == "touching":
+        reach = 0.25 * (L[0] + L[1] + 2 * W) / 2
+        d = reach * rng.uniform(0.6, 1.15, n)
+    else:
+        code = 0 if shape == "rod" else 1
+        rc = rod_corner_radius(a_d, W) if code == 0 else 0.0
+        rb = np.array([[bounding_radius(code, Lk, W, rc) for Lk in row] for row in L])
+        d = (rb[0] + rb[1]) * np.sqrt(rng.uniform(0, 1, n))
     x = np.zeros((2, n))
     y = np.zeros((2, n))
     x[1] = d * np.cos(phi)
@@ -77,16 +85,23 @@ def _time(fn, *args, repeat=5):
 def bench_contacts(n_pairs=200_000, seed=0):
     """Return a list of result dicts, one per kernel and shape family."""
     results = []
+    for mix in ("touching", "candidates"):
+        results += _bench_mix(n_pairs, seed, mix)
+    return results
+
+
+def _bench_mix(n_pairs, seed, mix):
+    results = []
     for label, a_d in (("spherocylinder", 4.0), ("rounded_rectangle", 0.75), ("rounded_rectangle", 1.5)):
-        W, L, th, x, y = _pairs(n_pairs, a_d, seed, "rod")
+        W, L, th, x, y = _pairs(n_pairs, a_d, seed, "rod", mix)
         rc = rod_corner_radius(a_d, W)
         hx = np.maximum(L / 2 - rc, 0.0)
         hy = np.full_like(L, max(W / 2 - rc, 0.0))
         c, s = np.cos(th), np.sin(th)
         sec = _time(_run_rods, x, y, c, s, hx, hy, rc, 1000.0)
-        results.append({"kernel": label, "a_d": a_d, "ns_per_pair": 1e9 * sec / n_pairs, "pairs": n_pairs})
+        results.append({"kernel": label, "a_d": a_d, "pairs": mix, "ns_per_pair": 1e9 * sec / n_pairs})
     for a_d in (0.5, 1.5, 4.0):
-        W, L, th, x, y = _pairs(n_pairs, a_d, seed, "ellipse")
+        W, L, th, x, y = _pairs(n_pairs, a_d, seed, "ellipse", mix)
         c, s = np.cos(th), np.sin(th)
         a = L / 2
         b = np.full_like(L, W / 2)
@@ -94,8 +109,8 @@ def bench_contacts(n_pairs=200_000, seed=0):
         sec = _time(lambda *args: _run_ellipses(*args), x, y, c, s, a, b, 1.0)
         _acc, touching = _run_ellipses(x, y, c, s, a, b, 1.0)
         results.append({
-            "kernel": "ellipse", "a_d": a_d, "ns_per_pair": 1e9 * sec / n_pairs,
-            "pairs": n_pairs, "touching_fraction": touching / n_pairs,
+            "kernel": "ellipse", "a_d": a_d, "pairs": mix, "ns_per_pair": 1e9 * sec / n_pairs,
+            "touching_fraction": touching / n_pairs,
         })
     return results
 

@@ -40,7 +40,7 @@ from .ellipse import (
     circle_to_world_offset,
     ellipse_pair_geometry,
 )
-from .rounded_rect import contact_reach, frame_contact, frame_half_extents
+from .rounded_rect import contact_reach, frame_contact, frame_half_extents, frames_apart
 
 
 @jit()
@@ -49,6 +49,8 @@ def rod_pair_force(x1, y1, c1, s1, hx1, hy1, rc1, x2, y2, c2, s2, hx2, hy2, rc2,
 
     The magnitude and direction follow from the closest points; ``centroid`` selects
     where the force acts along near-parallel facing sides (see ``frame_contact``)."""
+    if frames_apart(x1, y1, c1, s1, hx1, hy1, x2, y2, c2, s2, hx2, hy2, rc1 + rc2):
+        return 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
     reach = rc1 + rc2 if centroid else 0.0
     sd, p1x, p1y, p2x, p2y, nx, ny = frame_contact(
         x1, y1, c1, s1, hx1, hy1, x2, y2, c2, s2, hx2, hy2, reach

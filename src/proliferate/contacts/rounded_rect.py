@@ -136,6 +136,32 @@ def _penetration_points(along_x, hxr, hyr, ox, oy, oc, os_, hxo, hyo):
 
 
 @jit(inline="always")
+def sat_overlaps(dx, dy, c, s, hx1, hy1, hx2, hy2):
+    """Overlaps of the two frames' projections on the four edge normals (frame 2 at
+    ``(dx, dy)`` with axes ``(c, s)`` in frame 1's coordinates), and frame 2's centre
+    on its own axes.  All positive: the frames intersect; otherwise ``-min`` is a lower
+    bound on their distance."""
+    ac = abs(c)
+    as_ = abs(s)
+    o0 = hx1 + hx2 * ac + hy2 * as_ - abs(dx)
+    o1 = hy1 + hx2 * as_ + hy2 * ac - abs(dy)
+    dub = dx * c + dy * s
+    dvb = -dx * s + dy * c
+    o2 = hx2 + hx1 * ac + hy1 * as_ - abs(dub)
+    o3 = hy2 + hx1 * as_ + hy1 * ac - abs(dvb)
+    return o0, o1, o2, o3, dub, dvb
+
+
+@jit(inline="always")
+def frames_apart(x1, y1, c1, s1, hx1, hy1, x2, y2, c2, s2, hx2, hy2, reach):
+    """True if a separating axis already proves the frames farther apart than ``reach``
+    (a cheap reject before the full contact)."""
+    dx, dy, c, s = relative_pose(x1, y1, c1, s1, x2, y2, c2, s2)
+    o0, o1, o2, o3, _u, _v = sat_overlaps(dx, dy, c, s, hx1, hy1, hx2, hy2)
+    return -min(min(o0, o1), min(o2, o3)) >= reach
+
+
+@jit(inline="always")
 def _facing_edge(hx, hy, ox, oy, c, s, nx, ny):
     """Side of a frame (centre (ox, oy), axes (c, s)) facing along +n: centre, unit
     direction and half-length.  A degenerate side (a point) has half-length 0."""
@@ -232,16 +258,7 @@ def frame_contact(x1, y1, c1, s1, hx1, hy1, x2, y2, c2, s2, hx2, hy2, reach):
     """
     # Work in frame 1's coordinates, relative to its centre.
     dx, dy, c, s = relative_pose(x1, y1, c1, s1, x2, y2, c2, s2)
-    ac = abs(c)
-    as_ = abs(s)
-
-    # Separating-axis test on the four edge normals: overlap along each axis.
-    o0 = hx1 + hx2 * ac + hy2 * as_ - abs(dx)
-    o1 = hy1 + hx2 * as_ + hy2 * ac - abs(dy)
-    dub = dx * c + dy * s
-    dvb = -dx * s + dy * c
-    o2 = hx2 + hx1 * ac + hy1 * as_ - abs(dub)
-    o3 = hy2 + hx1 * as_ + hy1 * ac - abs(dvb)
+    o0, o1, o2, o3, dub, dvb = sat_overlaps(dx, dy, c, s, hx1, hy1, hx2, hy2)
     omin = min(min(o0, o1), min(o2, o3))
 
     if omin > 0.0:
