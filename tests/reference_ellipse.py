@@ -37,7 +37,7 @@ def _points_on_first(e1, e2):
         coeffs = coeffs[1:-1]
     if len(coeffs) == 1:
         return []
-    roots = mp.polyroots(coeffs, maxsteps=400, extraprec=4 * DPS)
+    roots = mp.polyroots(coeffs[::-1], maxsteps=400, extraprec=4 * DPS, asc=True)
     pts = []
     for z in roots:
         if abs(abs(z) - 1) < mp.mpf(10) ** (-DPS // 2 + 5):

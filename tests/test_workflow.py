@@ -38,6 +38,7 @@ def test_dry_run_of_the_default_config_plans_every_run(workdir):
     assert jobs["simulate"] == 2 * 4 * 2 * 1 and jobs["compile_kernels"] == 1
     assert jobs["channel_statistics"] == 2 * 4 and jobs["aggregate_channel"] == 1
     assert jobs["fig2_channel_order_stress"] == 1
+    assert jobs["disk_statistics"] == 2 * 4 and jobs["aggregate_disk"] == 1 and jobs["fig3_disk_statistics"] == 1
 
 
 def test_lint_is_clean():

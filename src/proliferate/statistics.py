@@ -73,31 +73,107 @@ def channel_statistics(path, t_min, band, profile_bins=12, lag=0.1):
     return ds
 
 
-AGGREGATE_CHANNEL = ("Q_yy", "sigma_xx", "sigma_yy", "dvy_dy")
-
-
 def aggregate_channel(paths):
-    """Stack per-run channel statistics into one Dataset over (shape, a_d, seed)."""
+    """Channel statistics of the grid over (shape, a_d, seed): ``Q_yy``, ``sigma_xx``,
+    ``sigma_yy``, ``dvy_dy`` (time means), ``*_time_std``, ``sigma_yy_profile(y)``."""
+    ds = aggregate_runs(paths)
+    names = {f"{n}_mean": n for n in ("Q_yy", "sigma_xx", "sigma_yy", "dvy_dy")}
+    names.update({f"{n}_std": f"{n}_time_std" for n in ("Q_yy", "sigma_xx", "sigma_yy")})
+    return ds.rename(names)
+
+
+def aggregate_disk(paths):
+    """Disk statistics of the grid over (shape, a_d, seed) (see :func:`disk_statistics`)."""
+    return aggregate_runs(paths)
+
+
+def disk_statistics(path, t_min, lag=0.2, angle_bins=18, r_edges=None, every=5):
+    """Disk observables of one run (paper, section on microdomains), as an xarray Dataset.
+
+    ``dr_vr`` and ``v_dev`` from frames ``lag`` apart (time means over ``t >= t_min``);
+    ``xi_global``, the time mean of the global scalar order; the folded angle histogram
+    of touching pairs (``pair_angle_density``, density per degree on [0, 90]) and the
+    orientation correlation ``corr(r)`` pooled over every ``every``-th frame, with its
+    damped-oscillation fit ``corr_a``, ``corr_omega``, ``corr_mu`` (and errors).
+    """
+    traj = read_trajectory(path)
+    cfg = traj.config
+    if cfg["geometry"] != "disk":
+        raise ValueError(f"{path} is a {cfg['geometry']} run, not a disk run")
+    R = cfg["disk_radius"]
+    if r_edges is None:
+        r_edges = np.arange(0.5, 0.6 * R + 1e-9, 0.5)
+    frames = _steady_frames(traj, t_min)
+    xi = [A.scalar_order(f["theta"]) for _t, f in frames]
+    flows = []
+    for k0, k1 in A.lagged_pairs(traj, lag, t_min):
+        v = A.frame_velocities(traj.frames[k0], traj.frames[k1], lag)
+        flows.append(A.radial_flow(v["x0"], v["y0"], v["x1"], v["y1"], lag))
+    flows = np.array(flows) if flows else np.full((1, 2), np.nan)
+    angles = []
+    nb = len(r_edges) - 1
+    sums = np.zeros(nb)
+    counts = np.zeros(nb)
+    for _t, f in frames[::every]:
+        i, j = A.touching_pairs(f["x"], f["y"], f["theta"], f["length"], cfg["shape"], cfg["aspect"])
+        angles.append(A.folded_angle_deg(f["theta"][i], f["theta"][j]))
+        c, cnt = A.orientation_correlation(f["x"], f["y"], f["theta"], r_edges)
+        ok = cnt > 0
+        sums[ok] += c[ok] * cnt[ok]
+        counts += cnt
+    angles = np.concatenate(angles) if angles else np.zeros(0)
+    density, a_edges = A.pair_angle_histogram(angles, bins=angle_bins)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        corr = np.where(counts > 0, sums / np.maximum(counts, 1), np.nan)
+    r_mid = 0.5 * (r_edges[1:] + r_edges[:-1])
+    try:
+        fit = A.fit_damped_oscillation(r_mid, corr, weights=counts)
+    except ValueError:
+        fit = {k: np.nan for k in ("a", "omega", "mu", "a_err", "omega_err", "mu_err")}
+    u = {"units": "1"}
+    ds = xr.Dataset(
+        {
+            "dr_vr": ((), float(np.nanmean(flows[:, 0])), {**u, "long_name": "radial velocity gradient (mean field Lambda/2)"}),
+            "v_dev": ((), float(np.nanmean(flows[:, 1])), {**u, "long_name": "mean deviation from the radial mean-field flow"}),
+            "xi_global": ((), float(np.mean(xi)), {**u, "long_name": "time mean of the global scalar order"}),
+            "pair_angle_density": ("angle", density, {"units": "1/degree", "long_name": "folded angle density of touching pairs"}),
+            "corr": ("r", corr, {**u, "long_name": "orientation correlation <cos 2(phi_i - phi_j)>"}),
+            "corr_pairs": ("r", counts, {**u, "long_name": "pairs per bin, pooled"}),
+        },
+        coords={"angle": ("angle", 0.5 * (a_edges[1:] + a_edges[:-1]), {"units": "degree"}),
+                "r": ("r", r_mid, {**u, "long_name": "pair distance"})},
+    )
+    for key in ("a", "omega", "mu"):
+        ds[f"corr_{key}"] = ((), float(fit[key]), {**u, "long_name": f"damped-oscillation fit: {key}"})
+        ds[f"corr_{key}_err"] = ((), float(fit[f"{key}_err"]), {**u, "long_name": f"standard error of corr_{key}"})
+    ds.attrs.update(shape=cfg["shape"], aspect=float(cfg["aspect"]), seed=int(cfg["seed"]),
+                    steady_state_from=float(t_min), lag=float(lag), source_config=json.dumps(cfg, sort_keys=True))
+    return ds
+
+
+def aggregate_runs(paths):
+    """Stack per-run statistics (any of this module's) over (shape, a_d, seed).
+
+    Scalars become (shape, a_d, seed) arrays, profiles gain those three dimensions in
+    front; missing combinations are NaN.
+    """
     rows = [xr.load_dataset(p) for p in paths]
     shapes = sorted({r.attrs["shape"] for r in rows})
     aspects = sorted({float(r.attrs["aspect"]) for r in rows})
     seeds = sorted({int(r.attrs["seed"]) for r in rows})
-    ny = len(rows[0]["y"])
-    shape3 = (len(shapes), len(aspects), len(seeds))
-    data = {name: np.full(shape3, np.nan) for name in AGGREGATE_CHANNEL}
-    prof = np.full(shape3 + (ny,), np.nan)
-    for r in rows:
-        idx = (shapes.index(r.attrs["shape"]), aspects.index(float(r.attrs["aspect"])), seeds.index(int(r.attrs["seed"])))
-        for name in AGGREGATE_CHANNEL:
-            data[name][idx] = float(r[f"{name}_mean"])
-        prof[idx] = r["sigma_yy_profile"].values
-    dims = ("shape", "a_d", "seed")
-    longs = {"Q_yy": "channel order Q_yy (central band, time mean)",
-             "sigma_xx": "stress sigma_xx, channel centre (time mean; zeta = 1)",
-             "sigma_yy": "stress sigma_yy, channel centre (time mean; zeta = 1)",
-             "dvy_dy": "velocity gradient d v_y / d y (time mean)"}
-    ds = xr.Dataset({name: (dims, data[name], {"long_name": longs[name], "units": "1"}) for name in AGGREGATE_CHANNEL},
-                    coords={"shape": list(shapes), "a_d": aspects, "seed": seeds, "y": rows[0]["y"].values})
-    ds["sigma_yy_profile"] = (dims + ("y",), prof, {"long_name": "time-averaged sigma_yy(y)", "units": "1"})
-    ds.attrs.update(steady_state_from=rows[0].attrs["steady_state_from"], centre_band=rows[0].attrs["centre_band"])
+    first = rows[0]
+    keep = [v for v in first.data_vars if "time" not in first[v].dims]
+    out = {}
+    for name in keep:
+        extra = first[name].dims
+        arr = np.full((len(shapes), len(aspects), len(seeds)) + first[name].shape, np.nan)
+        for r in rows:
+            idx = (shapes.index(r.attrs["shape"]), aspects.index(float(r.attrs["aspect"])), seeds.index(int(r.attrs["seed"])))
+            arr[idx] = r[name].values
+        out[name] = (("shape", "a_d", "seed") + extra, arr, dict(first[name].attrs))
+    coords = {"shape": shapes, "a_d": aspects, "seed": seeds}
+    for dim in {d for v in keep for d in first[v].dims}:
+        coords[dim] = (dim, first[dim].values, dict(first[dim].attrs))
+    ds = xr.Dataset(out, coords=coords)
+    ds.attrs.update({k: v for k, v in first.attrs.items() if k not in ("shape", "aspect", "seed", "source_config")})
     return ds

@@ -29,3 +29,36 @@ rule aggregate_channel:
         "../envs/proliferate.yaml"
     script:
         "../scripts/aggregate_channel.py"
+
+
+rule disk_statistics:
+    output:
+        "results/stats/{shape}_disk_ad{aspect}_seed{seed}.nc",
+    input:
+        traj="results/runs/{shape}_disk_ad{aspect}_seed{seed}.nc",
+        src=package_sources(ANALYSIS_SOURCES),
+    params:
+        analysis=analysis_params,
+    wildcard_constraints:
+        shape="rod|ellipse",
+        seed=r"\d+",
+    log:
+        "logs/disk_statistics/{shape}_ad{aspect}_seed{seed}.log",
+    conda:
+        "../envs/proliferate.yaml"
+    script:
+        "../scripts/disk_statistics.py"
+
+
+rule aggregate_disk:
+    output:
+        "results/aggregates/disk.nc",
+    input:
+        stats=disk_stats(),
+        src=package_sources(("statistics.py",)),
+    log:
+        "logs/aggregate_disk.log",
+    conda:
+        "../envs/proliferate.yaml"
+    script:
+        "../scripts/aggregate_disk.py"

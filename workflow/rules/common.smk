@@ -15,7 +15,7 @@ for _key in ("shape", "aspect", "geometry", "seed"):
         raise ValueError(f"config 'simulation': '{_key}' is set by the grid; put it under 'grid'")
 
 
-ANALYSIS_DEFAULTS = {"steady_state_from": 8.0, "centre_band": 3.0, "profile_bins": 12}
+ANALYSIS_DEFAULTS = {"steady_state_from": 8.0, "centre_band": 3.0, "profile_bins": 12, "flow_lag": 0.2}
 ANALYSIS = dict(ANALYSIS_DEFAULTS, **(config.get("analysis") or {}))
 
 
@@ -53,10 +53,16 @@ def channel_stats():
     return [f"results/stats/{run_name(*r)}.nc" for r in grid_runs() if r[1] == "channel"]
 
 
+def disk_stats():
+    return [f"results/stats/{run_name(*r)}.nc" for r in grid_runs() if r[1] == "disk"]
+
+
 def all_figures():
     figs = []
     if channel_stats():
         figs += [f"results/figures/fig2_channel_order_stress.{ext}" for ext in ("png", "pdf")]
+    if disk_stats():
+        figs += [f"results/figures/fig3_disk_statistics.{ext}" for ext in ("png", "pdf")]
     return figs
 
 

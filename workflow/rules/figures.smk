@@ -14,3 +14,21 @@ rule fig2_channel_order_stress:
         "../envs/proliferate.yaml"
     script:
         "../scripts/fig2.py"
+
+
+rule fig3_disk_statistics:
+    output:
+        report(
+            multiext("results/figures/fig3_disk_statistics", ".png", ".pdf"),
+            caption="../report/fig3.rst",
+            category="Figures",
+        ),
+    input:
+        disk="results/aggregates/disk.nc",
+        src=package_sources(PLOT_SOURCES + ("analysis",)),
+    log:
+        "logs/figures/fig3.log",
+    conda:
+        "../envs/proliferate.yaml"
+    script:
+        "../scripts/fig3.py"

@@ -35,3 +35,4 @@ properties:
       steady_state_from: {type: number, minimum: 0, description: "time from which frames enter the statistics"}
       centre_band: {type: number, exclusiveMinimum: 0, description: "half-width of the central band of the channel"}
       profile_bins: {type: integer, minimum: 1, description: "bins of the sigma_yy(y) profile"}
+      flow_lag: {type: number, exclusiveMinimum: 0, description: "lag tau of the finite-difference velocities in the disk"}

@@ -1,0 +1,64 @@
+"""Figure 3: disk statistics against the division aspect a_d.
+
+(B) mean deviation from the radial mean-field flow v_dev; (C) global scalar order
+xi = sqrt(-det Q); (D) folded angle density of touching pairs, one line per a_d, rods
+and ellipses apart; (E) orientation correlation c(r) (markers) with its damped-
+oscillation fit (lines); (F) fit parameters: decay length 1/(omega mu) and relative
+damping mu.  (A, the snapshots, is drawn with Figure 1.)  Error bars: spread between
+seeds (none with one seed).
+"""
+
+import numpy as np
+import xarray as xr
+
+from ..analysis.correlation import damped_oscillation
+from .common import SHAPE_STYLE, aspect_axis, plt, save_figure, seed_mean_and_spread
+
+
+def figure3(disk_nc, stem):
+    ds = xr.load_dataset(disk_nc)
+    fig, axes = plt.subplots(2, 4, figsize=(15, 6.4), constrained_layout=True)
+    aspects = ds["a_d"].values
+    cmap = plt.get_cmap("viridis")
+    colours = {a: cmap(k / max(len(aspects) - 1, 1)) for k, a in enumerate(aspects)}
+    for ax, name, label, tag in ((axes[0, 0], "v_dev", r"$v_\mathrm{dev}$", "(B)"),
+                                 (axes[0, 1], "xi_global", r"global order $\xi$", "(C)")):
+        for shape in ds["shape"].values:
+            st = SHAPE_STYLE[str(shape)]
+            m, e = seed_mean_and_spread(ds[name].sel(shape=shape))
+            ax.errorbar(aspects, m, yerr=e, color=st["color"], marker=st["marker"], label=st["label"], capsize=2)
+        aspect_axis(ax, aspects)
+        ax.set(ylabel=label)
+        ax.set_title(tag, loc="left")
+        ax.legend(frameon=False, fontsize=8)
+    for col, shape in ((2, "rod"), (3, "ellipse")):
+        ax = axes[0, col]
+        ax.set_title(f"(D) {shape}s: touching pairs", loc="left")
+        ax.set(xlabel=r"relative angle $|\varphi_i - \varphi_j|$ [deg]", ylabel="density [1/deg]", xlim=(0, 90))
+        ax2 = axes[1, col - 2]
+        ax2.set_title(f"(E) {shape}s: orientation correlation", loc="left")
+        ax2.set(xlabel=r"distance $r$", ylabel=r"$c(r)$")
+        if shape not in ds["shape"].values:
+            continue
+        for a in aspects:
+            sub = ds.sel(shape=shape, a_d=a)
+            ax.plot(ds["angle"], sub["pair_angle_density"].mean("seed"), color=colours[a], label=f"{a:g}")
+            c = sub["corr"].mean("seed")
+            ax2.plot(ds["r"], c, "o", ms=3, color=colours[a], label=f"{a:g}")
+            p = [float(sub[f"corr_{k}"].mean("seed")) for k in ("a", "omega", "mu")]
+            if np.all(np.isfinite(p)):
+                ax2.plot(ds["r"], damped_oscillation(ds["r"].values, *p), color=colours[a], lw=1)
+        ax.legend(title=r"$a_\mathrm{d}$", frameon=False, fontsize=7)
+        ax2.axhline(0, color="0.6", lw=0.8)
+        ax2.legend(title=r"$a_\mathrm{d}$", frameon=False, fontsize=7)
+    for ax, tag, fn, label in ((axes[1, 2], "(F)", lambda d: 1.0 / (d["corr_omega"] * d["corr_mu"]), r"decay length $1/(\omega\mu)$"),
+                               (axes[1, 3], "(F)", lambda d: d["corr_mu"], r"relative damping $\mu$")):
+        for shape in ds["shape"].values:
+            st = SHAPE_STYLE[str(shape)]
+            m, e = seed_mean_and_spread(fn(ds.sel(shape=shape)))
+            ax.errorbar(aspects, m, yerr=e, color=st["color"], marker=st["marker"], label=st["label"], capsize=2)
+        aspect_axis(ax, aspects)
+        ax.set(ylabel=label)
+        ax.set_title(tag, loc="left")
+        ax.legend(frameon=False, fontsize=8)
+    return save_figure(fig, stem)

@@ -1,0 +1,60 @@
+"""Per-run statistics and aggregation on small real runs."""
+
+import numpy as np
+import pytest
+import xarray as xr
+
+from proliferate.engine.simulation import Run
+from proliferate.statistics import aggregate_channel, aggregate_disk, channel_statistics, disk_statistics
+
+
+@pytest.fixture(scope="module")
+def runs(tmp_path_factory):
+    d = tmp_path_factory.mktemp("runs")
+    out = {}
+    for shape in ("rod", "ellipse"):
+        for geometry, extra in (("disk", dict(disk_radius=4.0)), ("channel", dict(channel_width=10.0, channel_length=10.0))):
+            p = str(d / f"{shape}_{geometry}.nc")
+            Run(dict(shape=shape, aspect=2.0, geometry=geometry, t_end=4.5, seed=1, seed_radius=2.0, **extra), p).run()
+            out[(shape, geometry)] = p
+    return out
+
+
+def test_disk_statistics_are_in_range(runs, tmp_path):
+    paths = []
+    for shape in ("rod", "ellipse"):
+        ds = disk_statistics(runs[(shape, "disk")], t_min=3.5)
+        assert 0.0 <= float(ds.xi_global) <= 1.0 and float(ds.v_dev) >= 0
+        assert float(ds.dr_vr) == pytest.approx(0.6836 / 2, rel=0.25)  # mean field once the disk is full
+        width = float(ds.angle[1] - ds.angle[0])
+        assert float(ds.pair_angle_density.sum()) * width == pytest.approx(1.0)
+        finite = np.isfinite(ds.corr.values)
+        assert finite.sum() >= 2 and np.all(np.abs(ds.corr.values[finite]) <= 1)  # 3 bins for R = 4
+        assert np.array_equal(finite, ds.corr_pairs.values > 0)  # NaN exactly where no pair fell
+        p = str(tmp_path / f"{shape}.nc")
+        ds.to_netcdf(p)
+        paths.append(p)
+    agg = aggregate_disk(paths)
+    assert agg["xi_global"].dims == ("shape", "a_d", "seed") and list(agg["shape"].values) == ["ellipse", "rod"]
+    assert agg["corr"].dims == ("shape", "a_d", "seed", "r")
+
+
+def test_channel_statistics_and_aggregate(runs, tmp_path):
+    paths = []
+    for shape in ("rod", "ellipse"):
+        ds = channel_statistics(runs[(shape, "channel")], t_min=3.5, band=2.0)
+        assert -1 <= float(ds.Q_yy_mean) <= 1 and float(ds.sigma_yy_mean) < 0
+        p = str(tmp_path / f"c_{shape}.nc")
+        ds.to_netcdf(p)
+        paths.append(p)
+    agg = aggregate_channel(paths)
+    for name in ("Q_yy", "sigma_xx", "sigma_yy", "dvy_dy"):
+        assert agg[name].dims == ("shape", "a_d", "seed") and np.isfinite(agg[name]).all()
+    assert agg["sigma_yy_profile"].dims == ("shape", "a_d", "seed", "y")
+
+
+def test_statistics_refuse_the_wrong_geometry_and_window(runs):
+    with pytest.raises(ValueError, match="not a disk run"):
+        disk_statistics(runs[("rod", "channel")], 3.5)
+    with pytest.raises(ValueError, match="steady_state_from"):
+        channel_statistics(runs[("rod", "channel")], t_min=50.0, band=2.0)
