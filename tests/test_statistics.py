@@ -5,7 +5,7 @@ import pytest
 import xarray as xr
 
 from proliferate.engine.simulation import Run
-from proliferate.statistics import aggregate_channel, aggregate_disk, channel_statistics, disk_statistics
+from proliferate.statistics import aggregate_channel, aggregate_disk, aggregate_snapshots, channel_statistics, disk_statistics
 
 
 @pytest.fixture(scope="module")
@@ -58,3 +58,18 @@ def test_statistics_refuse_the_wrong_geometry_and_window(runs):
         disk_statistics(runs[("rod", "channel")], 3.5)
     with pytest.raises(ValueError, match="steady_state_from"):
         channel_statistics(runs[("rod", "channel")], t_min=50.0, band=2.0)
+
+
+def test_snapshot_aggregate_and_figures_are_written(runs, tmp_path):
+    from proliferate.io import read_trajectory
+    from proliferate.plots import figure1
+
+    paths = [runs[("rod", "channel")], runs[("ellipse", "channel")]]
+    ds = aggregate_snapshots(paths)
+    last = [read_trajectory(p).frames[-1] for p in paths]
+    assert list(ds["count"].values) == [len(f["x"]) for f in last]
+    assert np.allclose(ds["x"].values[: len(last[0]["x"])], last[0]["x"])
+    nc = str(tmp_path / "snap.nc")
+    ds.to_netcdf(nc)
+    files = figure1(nc, str(tmp_path / "fig1"))
+    assert all(__import__("os").path.getsize(f) > 1000 for f in files)

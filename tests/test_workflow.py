@@ -39,6 +39,7 @@ def test_dry_run_of_the_default_config_plans_every_run(workdir):
     assert jobs["channel_statistics"] == 2 * 4 and jobs["aggregate_channel"] == 1
     assert jobs["fig2_channel_order_stress"] == 1
     assert jobs["disk_statistics"] == 2 * 4 and jobs["aggregate_disk"] == 1 and jobs["fig3_disk_statistics"] == 1
+    assert jobs["aggregate_snapshots"] == 1 and jobs["fig1_channel_snapshots"] == 1
 
 
 def test_lint_is_clean():
@@ -98,8 +99,8 @@ def test_reruns_exactly_what_a_change_affects(workdir, tmp_path):
 
     touch("plots/fig2.py")
     jobs = planned()
-    assert jobs.get("fig2_channel_order_stress") == 1
-    assert "simulate" not in jobs and "channel_statistics" not in jobs
+    assert jobs.get("fig2_channel_order_stress") == 1 and jobs.get("fig1_channel_snapshots") == 1
+    assert "simulate" not in jobs and "channel_statistics" not in jobs and "aggregate_snapshots" not in jobs
     touch("statistics.py")
     jobs = planned()
     assert jobs.get("channel_statistics") == 1 and "simulate" not in jobs

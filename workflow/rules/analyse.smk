@@ -62,3 +62,17 @@ rule aggregate_disk:
         "../envs/proliferate.yaml"
     script:
         "../scripts/aggregate_disk.py"
+
+
+rule aggregate_snapshots:
+    output:
+        "results/aggregates/snapshots.nc",
+    input:
+        runs=snapshot_trajectories(),
+        src=package_sources(("statistics.py", "io.py")),
+    log:
+        "logs/aggregate_snapshots.log",
+    conda:
+        "../envs/proliferate.yaml"
+    script:
+        "../scripts/aggregate_snapshots.py"

@@ -57,8 +57,20 @@ def disk_stats():
     return [f"results/stats/{run_name(*r)}.nc" for r in grid_runs() if r[1] == "disk"]
 
 
+def snapshot_trajectories():
+    """Figure 1: the channel runs of each shape at the smallest and largest a_d (first seed)."""
+    g = config["grid"]
+    if "channel" not in g["geometry"]:
+        return []
+    seed = min(g["seeds"])
+    aspects = sorted({min(g["aspect"]), max(g["aspect"])})
+    return [f"results/runs/{run_name(shape, 'channel', a, seed)}.nc" for shape in g["shape"] for a in aspects]
+
+
 def all_figures():
     figs = []
+    if snapshot_trajectories():
+        figs += [f"results/figures/fig1_channel_snapshots.{ext}" for ext in ("png", "pdf")]
     if channel_stats():
         figs += [f"results/figures/fig2_channel_order_stress.{ext}" for ext in ("png", "pdf")]
     if disk_stats():

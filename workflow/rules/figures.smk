@@ -32,3 +32,21 @@ rule fig3_disk_statistics:
         "../envs/proliferate.yaml"
     script:
         "../scripts/fig3.py"
+
+
+rule fig1_channel_snapshots:
+    output:
+        report(
+            multiext("results/figures/fig1_channel_snapshots", ".png", ".pdf"),
+            caption="../report/fig1.rst",
+            category="Figures",
+        ),
+    input:
+        snapshots="results/aggregates/snapshots.nc",
+        src=package_sources(PLOT_SOURCES),
+    log:
+        "logs/figures/fig1.log",
+    conda:
+        "../envs/proliferate.yaml"
+    script:
+        "../scripts/fig1.py"

@@ -1,7 +1,8 @@
 """Figures of the paper, each made from aggregate netCDF files only."""
 
 from .common import save_figure
+from .fig1 import figure1
 from .fig2 import figure2
 from .fig3 import figure3
 
-__all__ = ["figure2", "figure3", "save_figure"]
+__all__ = ["figure1", "figure2", "figure3", "save_figure"]
