@@ -202,10 +202,11 @@ def test_packing_of_a_known_lattice():
     phi, xi, count = box_packing(x, y, th, areas, corners)
     assert np.all(count == 25)  # 5 x 5 lattice sites per 15 x 15 box
     assert np.allclose(phi, 25 * A[0] / 225)
-    # disk: grid aligned on the centre; R = 30 holds the four boxes around it and no more
+    # disk: one box centred on the origin; R = 30 holds it and its four neighbours
     dcorners = boxes("disk", 15.0, disk_radius=30.0)
-    assert sorted(map(tuple, dcorners)) == [(-15, -15), (-15, 0), (0, -15), (0, 0)]
-    assert len(boxes("disk", 15.0, disk_radius=34.0)) == 12  # (15, 30) reaches r = 33.5
+    assert sorted(map(tuple, dcorners)) == [(-22.5, -7.5), (-7.5, -22.5), (-7.5, -7.5), (-7.5, 7.5), (7.5, -7.5)]
+    assert len(boxes("disk", 15.0, disk_radius=15.0)) == 1  # the default disk: one box
+    assert len(boxes("disk", 15.0, disk_radius=10.0)) == 0
 
 
 def _naive_touching(x, y, th, L, shape, a_d):

@@ -5,7 +5,10 @@ import pytest
 import xarray as xr
 
 from proliferate.engine.simulation import Run
-from proliferate.statistics import aggregate_channel, aggregate_disk, aggregate_snapshots, channel_statistics, disk_statistics
+from proliferate.statistics import (
+    aggregate_channel, aggregate_disk, aggregate_packing, aggregate_snapshots, channel_statistics, disk_statistics,
+    packing_statistics,
+)
 
 
 @pytest.fixture(scope="module")
@@ -73,3 +76,19 @@ def test_snapshot_aggregate_and_figures_are_written(runs, tmp_path):
     ds.to_netcdf(nc)
     files = figure1(nc, str(tmp_path / "fig1"))
     assert all(__import__("os").path.getsize(f) > 1000 for f in files)
+
+
+def test_packing_statistics_pool_over_geometries(tmp_path):
+    """Channel 30 x 30: 4 boxes per frame; the pooled histogram counts them all."""
+    p = str(tmp_path / "c.nc")
+    Run(dict(shape="ellipse", aspect=2.0, geometry="channel", channel_width=30.0, channel_length=30.0,
+             t_end=0.4, seed=2, n_initial=80, seed_radius=14.0), p).run()
+    ds = packing_statistics(p, t_min=0.0)
+    assert ds.attrs["n_outside_histogram"] == 0
+    assert ds.attrs["n_boxes"] == int(ds["count"].sum()) == int(ds["n"].sum())
+    assert ds.attrs["n_boxes"] <= 4 * 5 and np.all(ds["sample_phi"].values[: ds.attrs["n_boxes"]] > 0)
+    out = str(tmp_path / "s.nc")
+    ds.to_netcdf(out)
+    agg = aggregate_packing([out])
+    assert float(agg["count"].sum()) == ds.attrs["n_boxes"]
+    assert agg["phi_mean"].dims == ("shape", "a_d", "xi")

@@ -40,6 +40,7 @@ def test_dry_run_of_the_default_config_plans_every_run(workdir):
     assert jobs["fig2_channel_order_stress"] == 1
     assert jobs["disk_statistics"] == 2 * 4 and jobs["aggregate_disk"] == 1 and jobs["fig3_disk_statistics"] == 1
     assert jobs["aggregate_snapshots"] == 1 and jobs["fig1_channel_snapshots"] == 1
+    assert jobs["packing_statistics"] == 16 and jobs["aggregate_packing"] == 1 and jobs["fig4_packing"] == 1
 
 
 def test_lint_is_clean():

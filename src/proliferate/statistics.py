@@ -6,12 +6,15 @@ previous one.
 """
 
 import json
+import logging
 
 import numpy as np
 import xarray as xr
 
 from . import analysis as A
 from .io import read_trajectory
+
+log = logging.getLogger("proliferate")
 
 
 def _steady_frames(traj, t_min):
@@ -151,31 +154,36 @@ def disk_statistics(path, t_min, lag=0.2, angle_bins=18, r_edges=None, every=5):
     return ds
 
 
-def aggregate_runs(paths):
-    """Stack per-run statistics (any of this module's) over (shape, a_d, seed).
+def aggregate_runs(paths, by_geometry=False):
+    """Stack per-run statistics (any of this module's) over (shape, a_d, seed), with a
+    leading ``geometry`` axis if ``by_geometry``.
 
-    Scalars become (shape, a_d, seed) arrays, profiles gain those three dimensions in
-    front; missing combinations are NaN.
+    Scalars become (shape, a_d, seed) arrays, profiles gain those dimensions in front;
+    missing combinations are NaN.
     """
     rows = [xr.load_dataset(p) for p in paths]
-    shapes = sorted({r.attrs["shape"] for r in rows})
-    aspects = sorted({float(r.attrs["aspect"]) for r in rows})
-    seeds = sorted({int(r.attrs["seed"]) for r in rows})
+    axes = {"shape": sorted({r.attrs["shape"] for r in rows}),
+            "a_d": sorted({float(r.attrs["aspect"]) for r in rows}),
+            "seed": sorted({int(r.attrs["seed"]) for r in rows})}
+    if by_geometry:
+        axes = {"geometry": sorted({r.attrs["geometry"] for r in rows}), **axes}
+    key = {"geometry": lambda r: r.attrs["geometry"], "shape": lambda r: r.attrs["shape"],
+           "a_d": lambda r: float(r.attrs["aspect"]), "seed": lambda r: int(r.attrs["seed"])}
     first = rows[0]
     keep = [v for v in first.data_vars if "time" not in first[v].dims]
     out = {}
     for name in keep:
         extra = first[name].dims
-        arr = np.full((len(shapes), len(aspects), len(seeds)) + first[name].shape, np.nan)
+        arr = np.full(tuple(len(v) for v in axes.values()) + first[name].shape, np.nan)
         for r in rows:
-            idx = (shapes.index(r.attrs["shape"]), aspects.index(float(r.attrs["aspect"])), seeds.index(int(r.attrs["seed"])))
+            idx = tuple(values.index(key[dim](r)) for dim, values in axes.items())
             arr[idx] = r[name].values
-        out[name] = (("shape", "a_d", "seed") + extra, arr, dict(first[name].attrs))
-    coords = {"shape": shapes, "a_d": aspects, "seed": seeds}
+        out[name] = (tuple(axes) + extra, arr, dict(first[name].attrs))
+    coords = dict(axes)
     for dim in {d for v in keep for d in first[v].dims}:
         coords[dim] = (dim, first[dim].values, dict(first[dim].attrs))
     ds = xr.Dataset(out, coords=coords)
-    ds.attrs.update({k: v for k, v in first.attrs.items() if k not in ("shape", "aspect", "seed", "source_config")})
+    ds.attrs.update({k: v for k, v in first.attrs.items() if k not in ("shape", "aspect", "seed", "geometry", "source_config")})
     return ds
 
 
@@ -207,3 +215,76 @@ def aggregate_snapshots(paths):
     for k, v in meta.items():
         ds[k] = ("run", np.array(v))
     return ds
+
+
+XI_EDGES = np.linspace(0.0, 1.0, 21)
+PHI_EDGES = np.linspace(0.0, 1.3, 66)  # phi may exceed 1 under compression
+MAX_SAMPLES = 4000
+
+
+def packing_statistics(path, t_min, box=15.0):
+    """Order-dependent packing of one run: every box x frame pair (xi, phi) for t >= t_min.
+
+    ``count(xi, phi)``: histogram on fixed bins (``XI_EDGES``, ``PHI_EDGES``);
+    ``phi_sum(xi)`` and ``n(xi)`` for the mean packing per order bin; ``sample_xi``,
+    ``sample_phi``: up to ``MAX_SAMPLES`` pairs (NaN-padded) for point clouds.
+    """
+    traj = read_trajectory(path)
+    cfg = traj.config
+    if cfg["geometry"] == "channel":
+        corners = A.boxes("channel", box, channel_width=cfg["channel_width"], channel_length=cfg["channel_length"])
+        period = cfg["channel_width"]
+    else:
+        corners = A.boxes("disk", box, disk_radius=cfg["disk_radius"])
+        period = None
+    phis, xis = [], []
+    for _t, f in _steady_frames(traj, t_min):
+        areas = A.particle_areas(f["length"], cfg["shape"], cfg["aspect"])
+        phi, xi, count = A.box_packing(f["x"], f["y"], f["theta"], areas, corners, box, period_x=period)
+        ok = count > 0
+        phis.append(phi[ok])
+        xis.append(xi[ok])
+    phi = np.concatenate(phis) if phis else np.zeros(0)
+    xi = np.concatenate(xis) if xis else np.zeros(0)
+    hist, _, _ = np.histogram2d(xi, phi, bins=[XI_EDGES, PHI_EDGES])
+    k = np.clip(np.digitize(xi, XI_EDGES) - 1, 0, len(XI_EDGES) - 2)
+    n = np.bincount(k, minlength=len(XI_EDGES) - 1)
+    phi_sum = np.bincount(k, weights=phi, minlength=len(XI_EDGES) - 1)
+    samples = np.full((2, MAX_SAMPLES), np.nan)
+    m = min(len(phi), MAX_SAMPLES)
+    samples[0, :m], samples[1, :m] = xi[:m], phi[:m]
+    u = {"units": "1"}
+    ds = xr.Dataset(
+        {"count": (("xi", "phi"), hist, {**u, "long_name": "boxes per (order, packing) bin"}),
+         "n": ("xi", n.astype(float), {**u, "long_name": "boxes per order bin"}),
+         "phi_sum": ("xi", phi_sum, {**u, "long_name": "sum of packing fractions per order bin"}),
+         "sample_xi": ("sample", samples[0], {**u, "long_name": "box order xi (sample)"}),
+         "sample_phi": ("sample", samples[1], {**u, "long_name": "box packing fraction (sample)"})},
+        coords={"xi": ("xi", 0.5 * (XI_EDGES[1:] + XI_EDGES[:-1]), {**u, "long_name": "box scalar order"}),
+                "phi": ("phi", 0.5 * (PHI_EDGES[1:] + PHI_EDGES[:-1]), {**u, "long_name": "box packing fraction"})},
+    )
+    outside = int(np.sum((phi < PHI_EDGES[0]) | (phi > PHI_EDGES[-1])))
+    if outside:
+        log.warning("%s: %d boxes with packing fraction outside [%g, %g] are not in the histogram",
+                    path, outside, PHI_EDGES[0], PHI_EDGES[-1])
+    ds.attrs.update(shape=cfg["shape"], aspect=float(cfg["aspect"]), seed=int(cfg["seed"]), geometry=cfg["geometry"],
+                    box=float(box), steady_state_from=float(t_min), n_boxes=int(len(phi)), n_outside_histogram=outside)
+    return ds
+
+
+def aggregate_packing(paths):
+    """Packing of the grid pooled over geometries and seeds, per (shape, a_d):
+    ``count(xi, phi)``, ``phi_mean(xi)`` (NaN where no box was seen), and the per-run
+    samples kept with their ``geometry`` and ``seed``."""
+    ds = aggregate_runs(paths, by_geometry=True)
+    pooled = xr.Dataset({
+        "count": ds["count"].sum(("geometry", "seed"), skipna=True),
+        "n": ds["n"].sum(("geometry", "seed"), skipna=True),
+    })
+    pooled["phi_mean"] = (ds["phi_sum"].sum(("geometry", "seed"), skipna=True) / pooled["n"].where(pooled["n"] > 0))
+    pooled["phi_mean"].attrs.update(units="1", long_name="mean packing fraction per order bin (pooled)")
+    pooled["count"].attrs.update(units="1", long_name="boxes per (order, packing) bin (pooled)")
+    pooled["sample_xi"] = ds["sample_xi"]
+    pooled["sample_phi"] = ds["sample_phi"]
+    pooled.attrs.update(ds.attrs)
+    return pooled

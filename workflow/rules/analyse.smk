@@ -76,3 +76,37 @@ rule aggregate_snapshots:
         "../envs/proliferate.yaml"
     script:
         "../scripts/aggregate_snapshots.py"
+
+
+rule packing_statistics:
+    output:
+        "results/stats/packing/{shape}_{geometry}_ad{aspect}_seed{seed}.nc",
+    input:
+        traj="results/runs/{shape}_{geometry}_ad{aspect}_seed{seed}.nc",
+        src=package_sources(ANALYSIS_SOURCES),
+    params:
+        analysis=analysis_params,
+    wildcard_constraints:
+        shape="rod|ellipse",
+        geometry="channel|disk",
+        seed=r"\d+",
+    log:
+        "logs/packing_statistics/{shape}_{geometry}_ad{aspect}_seed{seed}.log",
+    conda:
+        "../envs/proliferate.yaml"
+    script:
+        "../scripts/packing_statistics.py"
+
+
+rule aggregate_packing:
+    output:
+        "results/aggregates/packing.nc",
+    input:
+        stats=packing_stats(),
+        src=package_sources(("statistics.py",)),
+    log:
+        "logs/aggregate_packing.log",
+    conda:
+        "../envs/proliferate.yaml"
+    script:
+        "../scripts/aggregate_packing.py"

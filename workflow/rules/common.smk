@@ -57,6 +57,10 @@ def disk_stats():
     return [f"results/stats/{run_name(*r)}.nc" for r in grid_runs() if r[1] == "disk"]
 
 
+def packing_stats():
+    return [f"results/stats/packing/{run_name(*r)}.nc" for r in grid_runs()]
+
+
 def snapshot_trajectories():
     """Figure 1: the channel runs of each shape at the smallest and largest a_d (first seed)."""
     g = config["grid"]
@@ -75,6 +79,8 @@ def all_figures():
         figs += [f"results/figures/fig2_channel_order_stress.{ext}" for ext in ("png", "pdf")]
     if disk_stats():
         figs += [f"results/figures/fig3_disk_statistics.{ext}" for ext in ("png", "pdf")]
+    if channel_stats():
+        figs += [f"results/figures/fig4_packing.{ext}" for ext in ("png", "pdf")]
     return figs
 
 

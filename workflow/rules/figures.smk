@@ -50,3 +50,22 @@ rule fig1_channel_snapshots:
         "../envs/proliferate.yaml"
     script:
         "../scripts/fig1.py"
+
+
+rule fig4_packing:
+    output:
+        report(
+            multiext("results/figures/fig4_packing", ".png", ".pdf"),
+            caption="../report/fig4.rst",
+            category="Figures",
+        ),
+    input:
+        packing="results/aggregates/packing.nc",
+        channel="results/aggregates/channel.nc",
+        src=package_sources(PLOT_SOURCES),
+    log:
+        "logs/figures/fig4.log",
+    conda:
+        "../envs/proliferate.yaml"
+    script:
+        "../scripts/fig4.py"

@@ -23,7 +23,8 @@ def boxes(geometry, box=15.0, channel_width=None, channel_length=None, disk_radi
     """Lower-left corners (x0, y0) of the boxes wholly inside the domain.
 
     Channel: a whole number of boxes across (from -width/2) and along (from
-    -length/2); disk: a grid centred on the origin, boxes whose corners lie within R.
+    -length/2); disk: a grid with one box centred on the origin (it holds more whole
+    boxes than one aligned on it), keeping boxes whose corners lie within R.
     """
     if geometry == "channel":
         nx = int(np.floor(channel_width / box))
@@ -32,8 +33,8 @@ def boxes(geometry, box=15.0, channel_width=None, channel_length=None, disk_radi
         ys = -channel_length / 2 + box * np.arange(ny)
         return np.array([(bx, by) for by in ys for bx in xs]).reshape(-1, 2)
     R = disk_radius
-    k = int(np.ceil(R / box))
-    edges = box * np.arange(-k, k) - 0.0
+    k = int(np.ceil(R / box)) + 1
+    edges = box * np.arange(-k, k) - box / 2
     out = []
     for by in edges:
         for bx in edges:
