@@ -105,8 +105,7 @@ def _bench_mix(n_pairs, seed, mix):
         c, s = np.cos(th), np.sin(th)
         a = L / 2
         b = np.full_like(L, W / 2)
-        _run_ellipses(x, y, c, s, a, b, 1.0)
-        sec = _time(lambda *args: _run_ellipses(*args), x, y, c, s, a, b, 1.0)
+        sec = _time(_run_ellipses, x, y, c, s, a, b, 1.0)
         _acc, touching = _run_ellipses(x, y, c, s, a, b, 1.0)
         results.append({
             "kernel": "ellipse", "a_d": a_d, "pairs": mix, "ns_per_pair": 1e9 * sec / n_pairs,

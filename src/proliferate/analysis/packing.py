@@ -7,16 +7,17 @@ For each square box wholly inside the domain: packing fraction
 
 import numpy as np
 
-from ..shapes import ROD, SHAPES, rod_corner_radius, width_from_aspect
+from ..shapes import ROD, SHAPES, ellipse_area, rod_area, rod_corner_radius, width_from_aspect
 from .order import scalar_order
 
 
 def particle_areas(length, shape, a_d):
+    """Areas of particles of the given lengths (the engine's own area formulas)."""
     W = width_from_aspect(a_d)
     length = np.asarray(length, dtype=float)
     if SHAPES[shape] == ROD:
-        return length * W - (4 - np.pi) * rod_corner_radius(a_d, W) ** 2
-    return np.pi * length * W / 4.0
+        return rod_area(length, W, rod_corner_radius(a_d, W))
+    return ellipse_area(length, W)
 
 
 def boxes(geometry, box=15.0, channel_width=None, channel_length=None, disk_radius=None):
