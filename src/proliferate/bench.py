@@ -16,16 +16,15 @@ import numpy as np
 from .config import validate
 from .engine import dynamics as D
 from .engine.simulation import model_arrays
-from .shapes import ROD, SHAPES, area, rod_corner_radius, width_from_aspect
+from .shapes import ROD, SHAPES, area, particle_length, run_geometry, width_from_aspect
 
 
 def dense_pack(shape, a_d, n, seed=0):
     """(x, y, theta, g, box_width, box_height, packing) for n particles."""
     rng = np.random.default_rng(seed)
-    W = width_from_aspect(a_d)
-    rc = rod_corner_radius(a_d, W) if SHAPES[shape] == ROD else 0.0
+    W, rc = run_geometry(SHAPES[shape], a_d)
     g = -np.log2(1.0 - rng.uniform(size=n) / 2.0)
-    L = (1.0 + g) * a_d * W / 2.0
+    L = particle_length(g, a_d, W)
     total_area = float(sum(area(SHAPES[shape], Li, W, rc) for Li in L))
     hexagonal = SHAPES[shape] != ROD
     row_h = W * (np.sqrt(3) / 2 if hexagonal else 1.0)

@@ -16,23 +16,22 @@ import numpy as np
 from ._numba import jit
 
 from .contacts.forces import ellipse_pair_force, rod_pair_force
-from .contacts.rounded_rect import frame_half_extents
-from .shapes import bounding_radius, rod_corner_radius, width_from_aspect
+from .shapes import SHAPES, bounding_radius, particle_length, rod_corner_radius, run_geometry, width_from_aspect
 
 
 def _pairs(n, a_d, seed, shape, mix="touching"):
     rng = np.random.default_rng(seed)
     W = width_from_aspect(a_d)
     g = rng.uniform(0, 1, (2, n))
-    L = (1 + g) * a_d * W / 2
+    L = particle_length(g, a_d, W)
     th = rng.uniform(0, 2 * np.pi, (2, n))
     phi = rng.uniform(0, 2 * np.pi, n)
     if mix == "touching":
         reach = 0.25 * (L[0] + L[1] + 2 * W) / 2
         d = reach * rng.uniform(0.6, 1.15, n)
     else:
-        code = 0 if shape == "rod" else 1
-        rc = rod_corner_radius(a_d, W) if code == 0 else 0.0
+        code = SHAPES[shape]
+        _w, rc = run_geometry(code, a_d)
         rb = np.array([[bounding_radius(code, Lk, W, rc) for Lk in row] for row in L])
         d = (rb[0] + rb[1]) * np.sqrt(rng.uniform(0, 1, n))
     x = np.zeros((2, n))

@@ -32,6 +32,12 @@ def rod_corner_radius(a_d, width):
     return min(1.0, 0.5 * a_d) * 0.5 * width
 
 
+def run_geometry(shape, a_d):
+    """Fixed width W and corner radius R_c of a run (R_c = 0 for ellipses)."""
+    width = width_from_aspect(a_d)
+    return width, (rod_corner_radius(a_d, width) if shape == ROD else 0.0)
+
+
 @jit()
 def particle_length(g, a_d, width):
     return (1.0 + g) * a_d * width * 0.5

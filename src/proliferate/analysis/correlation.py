@@ -11,34 +11,25 @@ minimum image across a periodic side), and the fit
 import numpy as np
 from scipy.optimize import least_squares
 
-from ..engine.neighbours import candidate_pairs
+from ..engine.neighbours import candidate_pairs, point_grid
 
 
 def pairs_within(x, y, r_max, period_x=None):
     """All pairs (i, j), i != j counted once, closer than r_max; returns (i, j, distance)."""
-    x = np.ascontiguousarray(x, dtype=float)
-    y = np.ascontiguousarray(y, dtype=float)
     n = len(x)
     if n < 2:
         return np.zeros(0, int), np.zeros(0, int), np.zeros(0)
-    if period_x:
-        if r_max > period_x / 2:
-            raise ValueError(f"r_max = {r_max} exceeds half the period {period_x}: pairs would be counted twice")
-        nx = int(np.floor(period_x / r_max))
-        x = x - period_x * np.floor(x / period_x + 0.5)
-        if nx < 3:  # too few cells for the stencil: all pairs, minimum image
-            i, j = np.triu_indices(n, 1)
-            dx = x[j] - x[i]
-            dx -= period_x * np.round(dx / period_x)
-            d = np.hypot(dx, y[j] - y[i])
-            keep = d < r_max
-            return i[keep], j[keep], d[keep]
-        cell, x0, period = period_x / nx, -period_x / 2, float(period_x)
-    else:
-        cell, x0, period = r_max, x.min() - 1e-9, 0.0
-        nx = int(np.ceil((x.max() - x0) / cell)) + 1
-    y0 = y.min() - 1e-9
-    ny = int(np.ceil((y.max() - y0) / cell)) + 1
+    if period_x and r_max > period_x / 2:
+        raise ValueError(f"r_max = {r_max} exceeds half the period {period_x}: pairs would be counted twice")
+    x, x0, y0, cell, nx, ny, period = point_grid(x, y, r_max, period_x)
+    y = np.ascontiguousarray(y, dtype=float)
+    if period and nx < 3:  # too few cells for the stencil: all pairs, minimum image
+        i, j = np.triu_indices(n, 1)
+        dx = x[j] - x[i]
+        dx -= period * np.round(dx / period)
+        d = np.hypot(dx, y[j] - y[i])
+        keep = d < r_max
+        return i[keep], j[keep], d[keep]
     rb = np.full(n, 0.5 * r_max)
     first, pj, pdx = candidate_pairs(n, x, y, rb, x0, y0, cell, nx, ny, period)
     pi = np.repeat(np.arange(n), np.diff(first))

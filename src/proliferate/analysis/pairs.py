@@ -8,33 +8,23 @@ relative angle ``|phi_i - phi_j|`` is folded onto [0, 90] degrees (nematic symme
 import numpy as np
 
 from ..engine import dynamics as D
-from ..engine.neighbours import candidate_pairs
-from ..shapes import ROD, SHAPES, rod_corner_radius, width_from_aspect
+from ..engine.neighbours import candidate_pairs, point_grid
+from ..shapes import SHAPES, run_geometry
 
 
 def touching_pairs(x, y, theta, length, shape, a_d, period_x=None):
     """(i, j) of the touching pairs of one frame."""
-    x = np.ascontiguousarray(x, dtype=float)
     y = np.ascontiguousarray(y, dtype=float)
     theta = np.ascontiguousarray(theta, dtype=float)
     n = len(x)
     code = SHAPES[shape]
-    W = width_from_aspect(a_d)
-    rc = rod_corner_radius(a_d, W) if code == ROD else 0.0
-    g = np.asarray(length, dtype=float) / (a_d * W / 2.0) - 1.0
+    W, rc = run_geometry(code, a_d)
+    g = np.asarray(length, dtype=float) / (a_d * W / 2.0) - 1.0  # inverse of L(g)
     L, c, s, hx, hy, rb, mut, mur = (np.empty(n) for _ in range(8))
     D.particle_geometry(n, code, a_d, W, rc, 1.0, g, theta, L, c, s, hx, hy, rb, mut, mur)
-    if period_x:
-        x = x - period_x * np.floor(x / period_x + 0.5)
-        nx = int(np.floor(period_x / (2 * rb.max())))
-        if nx < 3:
-            raise ValueError("channel too narrow for the cell lists")
-        cell, x0, period = period_x / nx, -period_x / 2, float(period_x)
-    else:
-        cell, x0, period = 2 * rb.max(), x.min() - 1e-9, 0.0
-        nx = int(np.ceil((x.max() - x0) / cell)) + 1
-    y0 = y.min() - 1e-9
-    ny = int(np.ceil((y.max() - y0) / cell)) + 1
+    x, x0, y0, cell, nx, ny, period = point_grid(x, y, 2 * rb.max(), period_x)
+    if period and nx < 3:
+        raise ValueError("channel too narrow for the cell lists")
     first, pj, pdx = candidate_pairs(n, x, y, rb, x0, y0, cell, nx, ny, period)
     _out, kind, _m = D.pair_forces(n, code, x, y, c, s, hx, hy, rc, 1.0, True, first, pj, pdx)
     pi = np.repeat(np.arange(n), np.diff(first))

@@ -33,7 +33,6 @@ from .._numba import jit
 
 from .ellipse import (
     CONTAINED_1_IN_2,
-    CONTAINED_2_IN_1,
     CROSSING,
     DISJOINT,
     chord_midangle,

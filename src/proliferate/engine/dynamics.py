@@ -23,7 +23,9 @@ from numba import prange
 
 from .._numba import jit
 from ..contacts.forces import ellipse_pair_force, rod_pair_force
-from ..shapes import ROD, bounding_radius, ellipse_area, ellipse_polar_moment, rod_area, rod_polar_moment
+from ..shapes import (
+    ROD, bounding_radius, ellipse_area, ellipse_polar_moment, particle_length, rod_area, rod_polar_moment,
+)
 from .neighbours import candidate_pairs
 from .rng import growth_rate, standard_normal
 
@@ -57,7 +59,7 @@ PAIR_NONE, PAIR_CONTACT, PAIR_DEEP, PAIR_CROSSING4 = 0, 1, 2, 3
 def particle_geometry(n, shape, a_d, width, rc, friction, g, th, L, c, s, hx, hy, rb, mut, mur):
     """Length, axis, inner frame (rods) or semi-axes (ellipses: hx=a, hy=b), mobilities."""
     for i in prange(n):
-        Li = (1.0 + g[i]) * a_d * width * 0.5
+        Li = particle_length(g[i], a_d, width)
         L[i] = Li
         c[i] = np.cos(th[i])
         s[i] = np.sin(th[i])
@@ -285,7 +287,6 @@ def advance(n, x, y, th, g, gam, ids, next_id, t, t_target, ip, fp, counters):
     (array indices) and the offending value.
     """
     cap = x.shape[0]
-    shape = ip[I_SHAPE]
     geometry = ip[I_GEOMETRY]
     adaptive = ip[I_ADAPTIVE] == 1
     heun = ip[I_HEUN] == 1
@@ -382,7 +383,7 @@ def advance(n, x, y, th, g, gam, ids, next_id, t, t_target, ip, fp, counters):
         for i in range(n_before):
             if g[i] < 1.0:
                 continue
-            Li = (1.0 + g[i]) * a_d * width * 0.5
+            Li = particle_length(g[i], a_d, width)
             cx = np.cos(th[i])
             sx = np.sin(th[i])
             k = n

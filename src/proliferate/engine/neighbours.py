@@ -14,6 +14,27 @@ from numba import prange
 from .._numba import jit
 
 
+def point_grid(x, y, cell, period_x=None):
+    """Cell grid covering a point set (for analysis, outside a run's fixed grid).
+
+    Returns ``(x, x0, y0, cell, nx, ny, period)`` with ``x`` wrapped into one period
+    when ``period_x`` is given (cells then tile the period exactly and are at least
+    ``cell`` wide); ``nx < 3`` means the period is too short for the stencil.
+    """
+    x = np.ascontiguousarray(x, dtype=np.float64)
+    y = np.ascontiguousarray(y, dtype=np.float64)
+    if period_x:
+        x = x - period_x * np.floor(x / period_x + 0.5)
+        nx = int(np.floor(period_x / cell))
+        cell, x0, period = (period_x / nx if nx else period_x), -period_x / 2, float(period_x)
+    else:
+        x0, period = x.min() - 1e-9, 0.0
+        nx = int(np.ceil((x.max() - x0) / cell)) + 1
+    y0 = y.min() - 1e-9
+    ny = int(np.ceil((y.max() - y0) / cell)) + 1
+    return x, x0, y0, cell, nx, ny, period
+
+
 @jit()
 def cell_of(x, y, x0, y0, cell, nx, ny):
     ix = int(np.floor((x - x0) / cell))

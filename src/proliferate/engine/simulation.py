@@ -14,7 +14,6 @@ final file is byte-identical to that of an uninterrupted run.
 
 import glob
 import hashlib
-import json
 import logging
 import os
 import shutil
@@ -27,7 +26,7 @@ import numpy as np
 from .. import __version__
 from ..config import physics_json, validate
 from ..io import PARTICLE_VARIABLES, write_trajectory
-from ..shapes import ELLIPSE, ROD, SHAPES, bounding_radius, rod_corner_radius, width_from_aspect
+from ..shapes import ROD, SHAPES, bounding_radius, particle_length, run_geometry
 from . import dynamics as D
 from .rng import growth_rate
 
@@ -42,8 +41,7 @@ def model_arrays(cfg):
     """Integer and float parameter arrays of the numba kernels, and the cell grid."""
     a_d = cfg["aspect"]
     shape = SHAPES[cfg["shape"]]
-    W = width_from_aspect(a_d)
-    rc = rod_corner_radius(a_d, W) if shape == ROD else 0.0
+    W, rc = run_geometry(shape, a_d)
     # interaction range: two particles just before division (1% margin for g slightly > 1)
     rb_max = bounding_radius(shape, 1.01 * a_d * W, W, rc)
     cutoff = 2.0 * rb_max
@@ -114,10 +112,6 @@ class State:
         self.next_id = 0
         self.t = 0.0
 
-    @property
-    def capacity(self):
-        return self.x.shape[0]
-
     def grow(self, capacity):
         for f in self.FIELDS:
             old = getattr(self, f)
@@ -134,8 +128,7 @@ def initial_state(cfg):
     rng = np.random.default_rng([cfg["seed"], 12345])
     a_d = cfg["aspect"]
     shape = SHAPES[cfg["shape"]]
-    W = width_from_aspect(a_d)
-    rc = rod_corner_radius(a_d, W) if shape == ROD else 0.0
+    W, rc = run_geometry(shape, a_d)
     n0 = cfg["n_initial"]
     st = State(n0, max(64, 4 * n0))
     placed = 0
@@ -156,10 +149,10 @@ def initial_state(cfg):
         phi = rng.uniform(0, 2 * np.pi)
         x, y = r * np.cos(phi), r * np.sin(phi)
         g = rng.uniform(0.0, 1.0)
-        rb = bounding_radius(shape, (1 + g) * a_d * W / 2, W, rc)
+        rb = bounding_radius(shape, particle_length(g, a_d, W), W, rc)
         ok = True
         for k in range(placed):
-            rbk = bounding_radius(shape, (1 + st.g[k]) * a_d * W / 2, W, rc)
+            rbk = bounding_radius(shape, particle_length(st.g[k], a_d, W), W, rc)
             if np.hypot(x - st.x[k], y - st.y[k]) < rb + rbk:
                 ok = False
                 break
@@ -213,7 +206,7 @@ class Run:
             "y": st.live("y").copy(),
             "theta": st.live("theta").copy(),
             "g": st.live("g").copy(),
-            "length": (1.0 + st.live("g")) * a_d * W / 2.0,
+            "length": particle_length(st.live("g"), a_d, W),
             "growth_rate": st.live("gamma").copy(),
             "sxx": sxx,
             "syy": syy,
