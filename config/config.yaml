@@ -10,3 +10,5 @@ simulation:
 analysis:
   steady_state_from: 8.0  # frames from this time on enter the statistics
   centre_band: 3.0        # half-width of the channel's central band
+animation:
+  every: 2                # every second frame (0.2 apart): a 3 MB GIF per run

@@ -12,3 +12,4 @@ simulation:
 analysis:
   steady_state_from: 1.0
   centre_band: 2.0
+  local_velocity_neighbours: 4  # these runs end with about 13 particles

@@ -8,6 +8,7 @@ from engine_helpers import arrays_for, forces, state
 from proliferate.analysis import (
     box_packing, boxes, channel_centre_stress, channel_flow, channel_order, damped_oscillation,
     fit_damped_oscillation, folded_angle_deg, local_velocity_frame, local_velocity_statistics,
+    binned_tail_statistics, neighbourhood_sketch, order_binned_sums,
     nematic_tensor, orientation_correlation, pairs_within, particle_areas, radial_flow,
     region_stress, scalar_order, stress_profile, touching_pairs, viscous_flux,
 )
@@ -169,6 +170,60 @@ def test_uniform_extension_gives_the_ratio_of_its_rates():
     stats = local_velocity_statistics(vp, vq, order, a_e=1.5)
     assert stats["top1"]["n"] == 60 and stats["low10"]["n"] == 600
     assert viscous_flux(4.0, 1.0, 2.0) == pytest.approx(min(np.sqrt(2.0), np.sqrt(2.0)))
+
+
+def test_binned_tails_match_the_exact_tails_of_the_samples():
+    """Order-binned sums give the low-10% / top-1% statistics of the raw samples; pooling
+    the sums of two halves equals binning the whole."""
+    rng = np.random.default_rng(8)
+    n = 50_000
+    order = rng.beta(4, 1.5, n)
+    v_par = rng.normal(size=n) * (1 + 2 * order)  # tails differ from the bulk
+    v_perp = rng.normal(size=n) * (2 - order)
+    exact = local_velocity_statistics(v_par, v_perp, order, a_e=1.3)
+    halves = [order_binned_sums(v_par[s], v_perp[s], order[s]) for s in (slice(0, n // 2), slice(n // 2, n))]
+    pooled = {k: halves[0][k] + halves[1][k] for k in halves[0]}
+    whole = order_binned_sums(v_par, v_perp, order)
+    for k in whole:
+        np.testing.assert_allclose(pooled[k], whole[k], rtol=1e-12, atol=1e-12)
+    binned = binned_tail_statistics(pooled, a_e=1.3)
+    ranked = np.argsort(order, kind="stable")
+    tails = {"low10": ranked[: n // 10], "top1": ranked[-n // 100:]}
+    for subset, sel in tails.items():
+        assert binned[subset]["n"] == pytest.approx(exact[subset]["n"], abs=1e-6)
+        # only the boundary bin is shared: the difference must be a small part of the
+        # tail mean's own sampling error (bins of width 5e-4 in order)
+        for key, v in (("v_par_sq", v_par), ("v_perp_sq", v_perp)):
+            sampling_error = np.std(v[sel] ** 2) / np.sqrt(len(sel))
+            assert abs(binned[subset][key] - exact[subset][key]) < 0.25 * sampling_error, (subset, key)
+        assert binned[subset]["local_order"] == pytest.approx(exact[subset]["local_order"], abs=5e-4)
+    with pytest.raises(ValueError, match="no local-velocity samples"):
+        binned_tail_statistics({k: 0 * v for k, v in whole.items()}, a_e=1.0)
+
+
+def test_neighbourhood_sketch_is_in_the_director_frame_and_rigid_motion_vanishes():
+    rng = np.random.default_rng(9)
+    n, k = 300, 20
+    x, y = rng.uniform(0, 15, n), rng.uniform(0, 15, n)
+    th = np.where(np.hypot(x - 7, y - 7) < 3, 0.8, rng.uniform(0, np.pi, n))  # an ordered patch
+    U, Om = np.array([0.3, 0.9]), -0.7
+    sk = neighbourhood_sketch(x, y, U[0] - Om * y, U[1] + Om * x, th, np.full(n, 2.0), k=k)
+    assert len(sk["x"]) == k + 1 and sk["x"][0] == 0 and sk["y"][0] == 0
+    assert sk["local_order"] == pytest.approx(1.0)
+    np.testing.assert_allclose(np.mod(sk["theta"] + np.pi / 2, np.pi) - np.pi / 2, 0.0, atol=1e-12)
+    assert np.abs(sk["vx"]).max() < 1e-10 and np.abs(sk["vy"]).max() < 1e-10
+    # an extension along the director: relative velocities as the naive least squares
+    # gives them, rotated into the director frame
+    nv = np.array([np.cos(0.8), np.sin(0.8)])
+    s = (x - 7) * nv[0] + (y - 7) * nv[1]
+    sk = neighbourhood_sketch(x, y, s * nv[0], s * nv[1], th, np.full(n, 2.0), k=k)
+    c, sn = np.cos(0.8), np.sin(0.8)
+    dx, dy = c * sk["x"] - sn * sk["y"], sn * sk["x"] + c * sk["y"]  # back to the lab frame
+    wx, wy = (dx * nv[0] + dy * nv[1]) * nv[0], (dx * nv[0] + dy * nv[1]) * nv[1]
+    (ux, uy, om), cx, cy = _rigid_fit_naive(dx[1:], dy[1:], wx[1:], wy[1:])
+    rx, ry = wx - ux + om * (dy - cy), wy - uy - om * (dx - cx)
+    np.testing.assert_allclose(sk["vx"], c * rx + sn * ry, atol=1e-10)
+    np.testing.assert_allclose(sk["vy"], -sn * rx + c * ry, atol=1e-10)
 
 
 def test_stress_of_two_particles_pressed_together():

@@ -6,8 +6,8 @@ import xarray as xr
 
 from proliferate.engine.simulation import Run
 from proliferate.statistics import (
-    aggregate_channel, aggregate_disk, aggregate_packing, aggregate_snapshots, channel_statistics, disk_statistics,
-    packing_statistics,
+    aggregate_channel, aggregate_disk, aggregate_local_velocity, aggregate_packing, aggregate_snapshots,
+    channel_statistics, disk_statistics, local_velocity_statistics, packing_statistics,
 )
 
 
@@ -76,6 +76,69 @@ def test_snapshot_aggregate_and_figures_are_written(runs, tmp_path):
     ds.to_netcdf(nc)
     files = figure1(nc, str(tmp_path / "fig1"))
     assert all(__import__("os").path.getsize(f) > 1000 for f in files)
+    with pytest.raises(ValueError, match="no channel run"):
+        figure1(_snapshots_of(runs, "disk", tmp_path), str(tmp_path / "fig1_disk"))
+
+
+def _snapshots_of(runs, geometry, tmp_path):
+    nc = str(tmp_path / f"snap_{geometry}.nc")
+    aggregate_snapshots([runs[("rod", geometry)], runs[("ellipse", geometry)]]).to_netcdf(nc)
+    return nc
+
+
+def test_disk_figure_draws_the_disk_snapshots(runs, tmp_path):
+    from proliferate.plots import figure3
+
+    paths = []
+    for shape in ("rod", "ellipse"):
+        p = str(tmp_path / f"d_{shape}.nc")
+        disk_statistics(runs[(shape, "disk")], t_min=3.5).to_netcdf(p)
+        paths.append(p)
+    disk_nc = str(tmp_path / "disk.nc")
+    aggregate_disk(paths).to_netcdf(disk_nc)
+    files = figure3(disk_nc, _snapshots_of(runs, "disk", tmp_path), str(tmp_path / "fig3"))
+    assert all(__import__("os").path.getsize(f) > 1000 for f in files)
+
+
+def test_local_velocity_statistics_pool_runs_and_make_figure5(runs, tmp_path):
+    from proliferate.plots import figure5
+
+    paths = []
+    for (shape, geometry), traj in sorted(runs.items()):
+        ds = local_velocity_statistics(traj, t_min=3.5, lag=0.1, k=6)
+        assert 0 < float(ds["n"].sum()) and ds.sizes["member"] == 7
+        assert np.all(ds["v_par_sq_sum"] >= 0) and np.all(ds["order_sum"] <= ds["n"] + 1e-9)
+        assert ds.attrs["geometry"] == geometry
+        p = str(tmp_path / f"lv_{shape}_{geometry}.nc")
+        ds.to_netcdf(p)
+        paths.append(p)
+    agg = aggregate_local_velocity(paths)
+    assert agg["velocity_ratio"].dims == ("shape", "a_d", "subset")
+    assert list(agg["subset"].values) == ["low10", "top1"]
+    top, low = agg.sel(subset="top1"), agg.sel(subset="low10")
+    assert np.all(top["local_order"] >= low["local_order"])
+    total = sum(float(xr.load_dataset(p)["n"].sum()) for p in paths if "rod" in p)
+    assert float(agg["n_samples"].sel(shape="rod", subset="top1").squeeze()) == pytest.approx(0.01 * total)
+    np.testing.assert_allclose(agg["velocity_ratio"], np.sqrt(agg["v_par_sq"] / agg["v_perp_sq"]))
+    assert float(agg["a_e"].squeeze()) == pytest.approx((1 + 0.4414) * 2.0 / 2)
+    nc = str(tmp_path / "lv.nc")
+    agg.to_netcdf(nc)
+    files = figure5(nc, str(tmp_path / "fig5"))
+    assert all(__import__("os").path.getsize(f) > 1000 for f in files)
+    with pytest.raises(ValueError, match="snapshot_interval"):
+        local_velocity_statistics(runs[("rod", "disk")], t_min=3.5, lag=0.123)
+
+
+def test_animation_has_one_frame_per_picked_frame(runs, tmp_path):
+    from PIL import Image
+
+    from proliferate.io import read_trajectory
+    from proliferate.plots import animate_run
+
+    traj = read_trajectory(runs[("ellipse", "disk")])
+    out = animate_run(runs[("ellipse", "disk")], str(tmp_path / "a.gif"), every=10, fps=5, dpi=30)
+    expected = len(range(0, len(traj.frames), 10)) + ((len(traj.frames) - 1) % 10 != 0)
+    assert Image.open(out).n_frames == expected
 
 
 def test_packing_statistics_pool_over_geometries(tmp_path):

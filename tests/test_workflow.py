@@ -41,6 +41,9 @@ def test_dry_run_of_the_default_config_plans_every_run(workdir):
     assert jobs["disk_statistics"] == 2 * 4 and jobs["aggregate_disk"] == 1 and jobs["fig3_disk_statistics"] == 1
     assert jobs["aggregate_snapshots"] == 1 and jobs["fig1_channel_snapshots"] == 1
     assert jobs["packing_statistics"] == 16 and jobs["aggregate_packing"] == 1 and jobs["fig4_packing"] == 1
+    assert jobs["local_velocity_statistics"] == 16 and jobs["aggregate_local_velocity"] == 1
+    assert jobs["fig5_local_velocity"] == 1
+    assert jobs["animation"] == 2  # one channel run, one disk run
 
 
 def test_lint_is_clean():
@@ -69,7 +72,7 @@ def test_float_spellings_name_the_same_run(workdir, tmp_path):
 
 TINY = """grid: {{shape: [rod], aspect: [{aspects}], geometry: [channel], seeds: [0]}}
 simulation: {{t_end: {t_end}, channel_width: 10.0, channel_length: 10.0}}
-analysis: {{steady_state_from: 0.5, centre_band: {band}}}
+analysis: {{steady_state_from: 0.5, centre_band: {band}, local_velocity_neighbours: 3}}
 """
 
 

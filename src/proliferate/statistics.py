@@ -13,6 +13,7 @@ import xarray as xr
 
 from . import analysis as A
 from .io import read_trajectory
+from .shapes import ensemble_aspect
 
 log = logging.getLogger("proliferate")
 
@@ -288,3 +289,91 @@ def aggregate_packing(paths):
     pooled["sample_phi"] = ds["sample_phi"]
     pooled.attrs.update(ds.attrs)
     return pooled
+
+
+def local_velocity_statistics(path, t_min, lag=0.1, k=20):
+    """Local velocity fluctuations of one run (paper, order-dependent viscous relaxation).
+
+    Frames ``lag`` apart from ``t >= t_min``; every particle present in both gives one
+    sample (v_par, v_perp, local order) relative to the rigid motion of its ``k`` nearest
+    neighbours. Stored as order-binned sums (``n``, ``v_par_sq_sum``, ``v_perp_sq_sum``,
+    ``order_sum`` over ``local_order``), which add up over runs, so the aggregate takes the
+    low-10% and top-1% tails of the pooled samples; plus the most ordered neighbourhood of
+    the last frame pair (``sketch_*``) for the figure's sketch panels.
+    """
+    traj = read_trajectory(path)
+    cfg = traj.config
+    period = cfg["channel_width"] if cfg["geometry"] == "channel" else None
+    pairs = A.lagged_pairs(traj, lag, t_min)
+    if not pairs:
+        raise ValueError(f"{path}: no frames {lag} apart at or after t = {t_min}; "
+                         f"'snapshot_interval' ({cfg['snapshot_interval']}) must divide the lag")
+    m = len(A.local_velocity.ORDER_EDGES) - 1
+    sums = {key: np.zeros(m) for key in ("n", "v_par_sq", "v_perp_sq", "order")}
+    sketch = None
+    for k0, k1 in pairs:
+        v = A.frame_velocities(traj.frames[k0], traj.frames[k1], lag, period_x=period)
+        if len(v["x"]) <= k:
+            continue
+        args = (v["x"], v["y"], v["vx"], v["vy"], v["theta"])
+        for key, val in A.order_binned_sums(*A.local_velocity_frame(*args, k=k, period_x=period)).items():
+            sums[key] += val
+        sketch = (args, v["length"])
+    if sketch is None:
+        raise ValueError(f"{path}: fewer than k + 1 = {k + 1} particles in every frame pair from t = {t_min}; "
+                         "lower 'local_velocity_neighbours' or raise 'steady_state_from' / 't_end'")
+    sk = A.neighbourhood_sketch(*sketch[0], sketch[1], k=k, period_x=period)
+    edges = A.local_velocity.ORDER_EDGES
+    u = {"units": "1"}
+    ds = xr.Dataset(
+        {"n": ("local_order", sums["n"], {**u, "long_name": "samples per local-order bin"}),
+         "v_par_sq_sum": ("local_order", sums["v_par_sq"], {**u, "long_name": "sum of v_par^2 per bin"}),
+         "v_perp_sq_sum": ("local_order", sums["v_perp_sq"], {**u, "long_name": "sum of v_perp^2 per bin"}),
+         "order_sum": ("local_order", sums["order"], {**u, "long_name": "sum of local order per bin"}),
+         **{f"sketch_{key}": ("member", sk[key], {**u, "long_name": f"sketch neighbourhood: {key} (director frame)"})
+            for key in ("x", "y", "vx", "vy", "theta", "length")},
+         "sketch_local_order": ((), sk["local_order"], {**u, "long_name": "local order of the sketch neighbourhood"}),
+         "sketch_width": ((), float(traj.attrs["width"]), {**u, "long_name": "particle width W"}),
+         "sketch_corner_radius": ((), float(traj.attrs["corner_radius"]), {**u, "long_name": "rod corner radius R_c"})},
+        coords={"local_order": ("local_order", 0.5 * (edges[1:] + edges[:-1]), {**u, "long_name": "local scalar order"})},
+    )
+    ds.attrs.update(shape=cfg["shape"], aspect=float(cfg["aspect"]), seed=int(cfg["seed"]), geometry=cfg["geometry"],
+                    steady_state_from=float(t_min), lag=float(lag), k=int(k))
+    return ds
+
+
+def aggregate_local_velocity(paths, low=0.10, top=0.01):
+    """Local-velocity statistics per (shape, a_d), pooled over geometries and seeds:
+    ``v_par_sq``, ``v_perp_sq``, ``local_order``, ``velocity_ratio``, ``viscous_flux`` and
+    ``n_samples`` over ``subset`` = (low10, top1), ``a_e`` over a_d, and the sketch
+    neighbourhoods per geometry and seed."""
+    ds = aggregate_runs(paths, by_geometry=True)
+    summed = {key: ds[f"{key}_sum" if key != "n" else "n"].sum(("geometry", "seed"), skipna=True)
+              for key in ("n", "v_par_sq", "v_perp_sq", "order")}
+    names = ("v_par_sq", "v_perp_sq", "local_order", "velocity_ratio", "viscous_flux", "n")
+    subsets = ("low10", "top1")
+    out = {name: np.full((len(ds.shape), len(ds.a_d), 2), np.nan) for name in names}
+    for i, shape in enumerate(ds.shape.values):
+        for j, a_d in enumerate(ds.a_d.values):
+            sums = {key: summed[key].sel(shape=shape, a_d=a_d).values for key in summed}
+            if sums["n"].sum() <= 0:
+                continue
+            stats = A.binned_tail_statistics(sums, ensemble_aspect(float(a_d)), low=low, top=top)
+            for s, subset in enumerate(subsets):
+                for name in names:
+                    out[name][i, j, s] = stats[subset][name]
+    long = {"v_par_sq": "<v_par^2> relative to the neighbours' rigid motion",
+            "v_perp_sq": "<v_perp^2> relative to the neighbours' rigid motion",
+            "local_order": "mean local order", "velocity_ratio": "sqrt(<v_par^2>/<v_perp^2>)",
+            "viscous_flux": "min(sqrt(<v_par^2>/a_e), sqrt(<v_perp^2> a_e))", "n": "samples in the subset"}
+    agg = xr.Dataset(
+        {("n_samples" if name == "n" else name): (("shape", "a_d", "subset"), out[name], {"units": "1", "long_name": long[name]})
+         for name in names},
+        coords={"shape": ds.shape.values, "a_d": ds.a_d.values,
+                "subset": ("subset", list(subsets), {"long_name": f"lowest {low:.0%} / top {top:.0%} in local order"})},
+    )
+    agg["a_e"] = ("a_d", ensemble_aspect(ds.a_d.values), {"units": "1", "long_name": "ensemble aspect (1 + <g>) a_d / 2"})
+    for key in ("x", "y", "vx", "vy", "theta", "length", "local_order", "width", "corner_radius"):
+        agg[f"sketch_{key}"] = ds[f"sketch_{key}"]
+    agg.attrs.update(ds.attrs)
+    return agg

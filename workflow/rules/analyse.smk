@@ -110,3 +110,37 @@ rule aggregate_packing:
         "../envs/proliferate.yaml"
     script:
         "../scripts/aggregate_packing.py"
+
+
+rule local_velocity_statistics:
+    output:
+        "results/stats/local_velocity/{shape}_{geometry}_ad{aspect}_seed{seed}.nc",
+    input:
+        traj="results/runs/{shape}_{geometry}_ad{aspect}_seed{seed}.nc",
+        src=package_sources(ANALYSIS_SOURCES),
+    params:
+        analysis=analysis_params,
+    wildcard_constraints:
+        shape="rod|ellipse",
+        geometry="channel|disk",
+        seed=r"\d+",
+    log:
+        "logs/local_velocity_statistics/{shape}_{geometry}_ad{aspect}_seed{seed}.log",
+    conda:
+        "../envs/proliferate.yaml"
+    script:
+        "../scripts/local_velocity_statistics.py"
+
+
+rule aggregate_local_velocity:
+    output:
+        "results/aggregates/local_velocity.nc",
+    input:
+        stats=local_velocity_stats(),
+        src=package_sources(("statistics.py", "analysis")),
+    log:
+        "logs/aggregate_local_velocity.log",
+    conda:
+        "../envs/proliferate.yaml"
+    script:
+        "../scripts/aggregate_local_velocity.py"

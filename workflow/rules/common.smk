@@ -15,7 +15,9 @@ for _key in ("shape", "aspect", "geometry", "seed"):
         raise ValueError(f"config 'simulation': '{_key}' is set by the grid; put it under 'grid'")
 
 
-ANALYSIS_DEFAULTS = {"steady_state_from": 8.0, "centre_band": 3.0, "profile_bins": 12, "flow_lag": 0.2}
+ANALYSIS_DEFAULTS = {"steady_state_from": 8.0, "centre_band": 3.0, "profile_bins": 12, "flow_lag": 0.2,
+                     "local_velocity_lag": 0.1, "local_velocity_neighbours": 20}
+ANIMATION = dict({"every": 1, "fps": 12}, **(config.get("animation") or {}))
 ANALYSIS = dict(ANALYSIS_DEFAULTS, **(config.get("analysis") or {}))
 
 
@@ -61,19 +63,33 @@ def packing_stats():
     return [f"results/stats/packing/{run_name(*r)}.nc" for r in grid_runs()]
 
 
+def local_velocity_stats():
+    return [f"results/stats/local_velocity/{run_name(*r)}.nc" for r in grid_runs()]
+
+
+def animated_runs():
+    """Runs to animate: the config's list, or the first channel and first disk run."""
+    if "runs" in ANIMATION:
+        return [run_name(r["shape"], r["geometry"], r["aspect"], r["seed"]) for r in ANIMATION["runs"]]
+    picked = {}
+    for r in grid_runs():
+        picked.setdefault(r[1], run_name(*r))
+    return [picked[g] for g in sorted(picked)]
+
+
 def snapshot_trajectories():
-    """Figure 1: the channel runs of each shape at the smallest and largest a_d (first seed)."""
+    """Figures 1 and 3A: the runs of each shape and geometry at the smallest and largest
+    a_d (first seed)."""
     g = config["grid"]
-    if "channel" not in g["geometry"]:
-        return []
     seed = min(g["seeds"])
     aspects = sorted({min(g["aspect"]), max(g["aspect"])})
-    return [f"results/runs/{run_name(shape, 'channel', a, seed)}.nc" for shape in g["shape"] for a in aspects]
+    return [f"results/runs/{run_name(shape, geometry, a, seed)}.nc"
+            for geometry in g["geometry"] for shape in g["shape"] for a in aspects]
 
 
 def all_figures():
     figs = []
-    if snapshot_trajectories():
+    if channel_stats():
         figs += [f"results/figures/fig1_channel_snapshots.{ext}" for ext in ("png", "pdf")]
     if channel_stats():
         figs += [f"results/figures/fig2_channel_order_stress.{ext}" for ext in ("png", "pdf")]
@@ -81,6 +97,8 @@ def all_figures():
         figs += [f"results/figures/fig3_disk_statistics.{ext}" for ext in ("png", "pdf")]
     if channel_stats():
         figs += [f"results/figures/fig4_packing.{ext}" for ext in ("png", "pdf")]
+    figs += [f"results/figures/fig5_local_velocity.{ext}" for ext in ("png", "pdf")]
+    figs += [f"results/animations/{name}.gif" for name in animated_runs()]
     return figs
 
 

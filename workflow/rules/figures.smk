@@ -25,6 +25,7 @@ rule fig3_disk_statistics:
         ),
     input:
         disk="results/aggregates/disk.nc",
+        snapshots="results/aggregates/snapshots.nc",
         src=package_sources(PLOT_SOURCES + ("analysis",)),
     log:
         "logs/figures/fig3.log",
@@ -69,3 +70,38 @@ rule fig4_packing:
         "../envs/proliferate.yaml"
     script:
         "../scripts/fig4.py"
+
+
+rule fig5_local_velocity:
+    output:
+        report(
+            multiext("results/figures/fig5_local_velocity", ".png", ".pdf"),
+            caption="../report/fig5.rst",
+            category="Figures",
+        ),
+    input:
+        local_velocity="results/aggregates/local_velocity.nc",
+        src=package_sources(PLOT_SOURCES),
+    log:
+        "logs/figures/fig5.log",
+    conda:
+        "../envs/proliferate.yaml"
+    script:
+        "../scripts/fig5.py"
+
+
+rule animation:
+    output:
+        report("results/animations/{run}.gif", caption="../report/animation.rst", category="Animations"),
+    input:
+        traj="results/runs/{run}.nc",
+        src=package_sources(PLOT_SOURCES + ("io.py",)),
+    params:
+        every=ANIMATION["every"],
+        fps=ANIMATION["fps"],
+    log:
+        "logs/animation/{run}.log",
+    conda:
+        "../envs/proliferate.yaml"
+    script:
+        "../scripts/animation.py"

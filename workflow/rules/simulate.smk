@@ -26,8 +26,6 @@ rule simulate:
         geometry="channel|disk",
         seed=r"\d+",
     threads: 1
-    resources:
-        runtime=240,
     log:
         "logs/simulate/{shape}_{geometry}_ad{aspect}_seed{seed}.log",
     conda:

@@ -36,3 +36,23 @@ properties:
       centre_band: {type: number, exclusiveMinimum: 0, description: "half-width of the central band of the channel"}
       profile_bins: {type: integer, minimum: 1, description: "bins of the sigma_yy(y) profile"}
       flow_lag: {type: number, exclusiveMinimum: 0, description: "lag tau of the finite-difference velocities in the disk"}
+      local_velocity_lag: {type: number, exclusiveMinimum: 0, description: "time between the two frames of the local velocities (paper: 0.1)"}
+      local_velocity_neighbours: {type: integer, minimum: 3, description: "nearest neighbours defining the co-moving frame (paper: 20)"}
+  animation:
+    type: object
+    additionalProperties: false
+    properties:
+      runs:
+        type: array
+        description: "runs to animate, as {shape, geometry, aspect, seed}; default: the first channel and the first disk run of the grid"
+        items:
+          type: object
+          additionalProperties: false
+          required: [shape, geometry, aspect, seed]
+          properties:
+            shape: {type: string, enum: [rod, ellipse]}
+            geometry: {type: string, enum: [channel, disk]}
+            aspect: {type: number, minimum: 0.1, maximum: 20}
+            seed: {type: integer, minimum: 0}
+      every: {type: integer, minimum: 1, description: "animate every n-th written frame"}
+      fps: {type: integer, minimum: 1, maximum: 60, description: "frames per second of the GIF"}

@@ -3,7 +3,10 @@ for velocities); see each module's docstring for the formula it computes."""
 
 from .correlation import damped_oscillation, fit_damped_oscillation, orientation_correlation, pairs_within
 from .flow import channel_flow, displacement, match_frames, radial_flow
-from .local_velocity import local_velocity_frame, local_velocity_statistics, viscous_flux
+from .local_velocity import (
+    binned_tail_statistics, local_velocity_frame, local_velocity_statistics, neighbourhood_sketch,
+    order_binned_sums, viscous_flux,
+)
 from .order import channel_order, director, nematic_tensor, scalar_order
 from .packing import box_packing, boxes, particle_areas
 from .pairs import folded_angle_deg, pair_angle_histogram, touching_pairs
@@ -17,6 +20,7 @@ __all__ = [
     "touching_pairs", "folded_angle_deg", "pair_angle_histogram",
     "orientation_correlation", "pairs_within", "fit_damped_oscillation", "damped_oscillation",
     "boxes", "box_packing", "particle_areas",
-    "local_velocity_frame", "local_velocity_statistics", "viscous_flux",
+    "local_velocity_frame", "local_velocity_statistics", "viscous_flux", "binned_tail_statistics",
+    "neighbourhood_sketch", "order_binned_sums",
     "lagged_pairs", "frame_velocities",
 ]

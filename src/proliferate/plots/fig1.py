@@ -39,21 +39,63 @@ def outlines(shape, x, y, theta, length, width, rc):
     return [ellipse(*v, width) for v in zip(x, y, theta, length)]
 
 
-def draw_snapshot(ax, run):
-    """Draw one run of a snapshot aggregate (a Dataset sliced to its particles)."""
-    polys = outlines(str(run["shape"]), run["x"], run["y"], run["theta"], run["length"],
-                     float(run["width"]), float(run["corner_radius"]))
-    hue = np.mod(run["theta"], np.pi) / np.pi
-    coll = PolyCollection(polys, array=hue, cmap=CMAP, clim=(0, 1), edgecolors="k", linewidths=0.15)
+def draw_particles(ax, shape, x, y, theta, length, width, rc, linewidth=0.15, facecolor=None):
+    """True outlines coloured by the axis angle modulo pi (the colour wheel's map), or
+    all in ``facecolor``."""
+    polys = outlines(str(shape), x, y, theta, length, float(width), float(rc))
+    if facecolor is not None:
+        coll = PolyCollection(polys, facecolors=facecolor, edgecolors="k", linewidths=linewidth)
+        ax.add_collection(coll)
+        return coll
+    hue = np.mod(theta, np.pi) / np.pi
+    coll = PolyCollection(polys, array=hue, cmap=CMAP, clim=(0, 1), edgecolors="k", linewidths=linewidth)
     ax.add_collection(coll)
+    return coll
+
+
+def draw_snapshot(ax, run):
+    """Draw one run of a snapshot aggregate (a dict of its particles and metadata):
+    the channel with its periodic sides, or the disk with its absorbing edge."""
+    draw_particles(ax, run["shape"], run["x"], run["y"], run["theta"], run["length"], run["width"], run["corner_radius"])
+    if run["geometry"] == "disk":
+        R = float(run["disk_radius"])
+        ax.add_patch(plt.Circle((0, 0), R, fill=False, color="0.5", lw=0.5))
+        ax.set(xlim=(-R, R), ylim=(-R, R), aspect="equal", xticks=[], yticks=[])
+        return
     w, L = float(run["channel_width"]), float(run["channel_length"])
     ax.set(xlim=(-w / 2, w / 2), ylim=(-L / 2, L / 2), aspect="equal", xticks=[], yticks=[])
     ax.axvline(-w / 2, color="0.5", lw=0.5)
     ax.axvline(w / 2, color="0.5", lw=0.5)
 
 
-def colour_wheel(fig, rect):
-    ax = fig.add_axes(rect, projection="polar")
+def snapshot_runs(snapshots_nc, geometry):
+    """The runs of a snapshot aggregate in one geometry, rods first, by falling a_d."""
+    ds = xr.load_dataset(snapshots_nc)
+    edges = np.concatenate([[0], np.cumsum(ds["count"].values)])
+    runs = []
+    for k in range(ds.sizes["run"]):
+        if str(ds["geometry"].values[k]) != geometry:
+            continue
+        sel = slice(int(edges[k]), int(edges[k + 1]))
+        runs.append({**{v: ds[v].values[sel] for v in ("x", "y", "theta", "length")},
+                     **{v: ds[v].values[k] for v in ("shape", "a_d", "geometry", "width", "corner_radius",
+                                                       "channel_width", "channel_length", "disk_radius")}})
+    return sorted(runs, key=lambda r: (r["shape"] != "rod", -r["a_d"]))
+
+
+def snapshot_title(run, letter=None):
+    kind = "prolate" if run["a_d"] > 4 / 3 else "oblate"
+    return ("" if letter is None else f"({letter}) ") + f"{kind} {run['shape']}, $a_\\mathrm{{d}}$ = {run['a_d']:g}"
+
+
+def colour_wheel(fig, rect, parent=None):
+    """The orientation colour wheel, in figure coordinates ``rect``, or inside the axes
+    ``parent`` (axes coordinates; the parent's own frame is hidden)."""
+    if parent is None:
+        ax = fig.add_axes(rect, projection="polar")
+    else:
+        parent.axis("off")
+        ax = parent.inset_axes(rect, projection="polar")
     t = np.linspace(0, 2 * np.pi, 361)
     r = np.linspace(0.6, 1.0, 2)
     T, Rr = np.meshgrid(t, r)
@@ -66,20 +108,13 @@ def colour_wheel(fig, rect):
 
 
 def figure1(snapshots_nc, stem):
-    ds = xr.load_dataset(snapshots_nc)
-    edges = np.concatenate([[0], np.cumsum(ds["count"].values)])
-    runs = []
-    for k in range(ds.sizes["run"]):
-        sel = slice(int(edges[k]), int(edges[k + 1]))
-        runs.append({**{v: ds[v].values[sel] for v in ("x", "y", "theta", "length")},
-                     **{v: ds[v].values[k] for v in ("shape", "a_d", "width", "corner_radius", "channel_width", "channel_length")}})
-    order = sorted(range(len(runs)), key=lambda k: (runs[k]["shape"] != "rod", -runs[k]["a_d"]))
+    runs = snapshot_runs(snapshots_nc, "channel")
+    if not runs:
+        raise ValueError(f"{snapshots_nc} holds no channel run")
     fig, axes = plt.subplots(1, len(runs), figsize=(2.6 * len(runs) + 0.8, 5.2), squeeze=False)
-    for ax, k, letter in zip(axes[0], order, "BCDEFGH"):
-        r = runs[k]
+    for ax, r, letter in zip(axes[0], runs, "BCDEFGH"):
         draw_snapshot(ax, r)
-        kind = "prolate" if r["a_d"] > 4 / 3 else "oblate"
-        ax.set_title(f"({letter}) {kind} {r['shape']}, $a_\\mathrm{{d}}$ = {r['a_d']:g}", fontsize=9, loc="left")
+        ax.set_title(snapshot_title(r, letter), fontsize=9, loc="left")
     fig.subplots_adjust(left=0.02, right=0.86, top=0.92, bottom=0.03, wspace=0.08)
     colour_wheel(fig, [0.875, 0.42, 0.11, 0.16])
     return save_figure(fig, stem)

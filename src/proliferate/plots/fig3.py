@@ -4,8 +4,8 @@
 xi = sqrt(-det Q); (D) folded angle density of touching pairs, one line per a_d, rods
 and ellipses apart; (E) orientation correlation c(r) (markers) with its damped-
 oscillation fit (lines); (F) fit parameters: decay length 1/(omega mu) and relative
-damping mu.  (A, the snapshots, is drawn with Figure 1.)  Error bars: spread between
-seeds (none with one seed).
+damping mu; (A) last frames of the disk runs at the smallest and largest a_d, drawn as
+in Figure 1.  Error bars: spread between seeds (none with one seed).
 """
 
 import numpy as np
@@ -13,11 +13,23 @@ import xarray as xr
 
 from ..analysis.correlation import damped_oscillation
 from .common import SHAPE_STYLE, aspect_axis, plt, save_figure, seed_mean_and_spread
+from .fig1 import colour_wheel, draw_snapshot, snapshot_runs, snapshot_title
 
 
-def figure3(disk_nc, stem):
+def figure3(disk_nc, snapshots_nc, stem):
     ds = xr.load_dataset(disk_nc)
-    fig, axes = plt.subplots(2, 4, figsize=(15, 6.4), constrained_layout=True)
+    fig = plt.figure(figsize=(15, 10.4), constrained_layout=True)
+    top, bottom = fig.subfigures(2, 1, height_ratios=[1.0, 1.6])
+    runs = snapshot_runs(snapshots_nc, "disk")[:4]
+    snap_axes = top.subplots(1, 5, width_ratios=[1, 1, 1, 1, 0.35])
+    for k, ax in enumerate(snap_axes[:4]):
+        if k < len(runs):
+            draw_snapshot(ax, runs[k])
+            ax.set_title(snapshot_title(runs[k], "A" if k == 0 else None), fontsize=9, loc="left")
+        else:
+            ax.axis("off")
+    colour_wheel(top, [0.0, 0.3, 1.0, 0.4], parent=snap_axes[4])
+    axes = bottom.subplots(2, 4)
     aspects = ds["a_d"].values
     cmap = plt.get_cmap("viridis")
     colours = {a: cmap(k / max(len(aspects) - 1, 1)) for k, a in enumerate(aspects)}
