@@ -7,7 +7,7 @@ import pytest
 
 from proliferate.contacts import ellipse_force, ellipse_intersections
 from proliferate.contacts.adversarial import CATEGORIES, generate_cases, naive_intersections
-from reference_ellipse import as_float, evaluate_case, reference_points
+from proliferate.contacts.reference import as_float, evaluate_case, reference_points
 
 N_CASES = 40
 

@@ -46,6 +46,29 @@ def test_dry_run_of_the_default_config_plans_every_run(workdir):
     assert jobs["animation"] == 2  # one channel run, one disk run
 
 
+def test_paper_config_plans_the_full_sweep(workdir):
+    r = _dry(workdir, "--configfile", "config/paper.yaml")
+    assert r.returncode == 0, r.stderr[-3000:]
+    jobs = _jobs(r.stdout)
+    assert jobs["simulate"] == 2 * 15 * 2 * 5 and jobs["local_velocity_statistics"] == 300
+    assert jobs["fig5_local_velocity"] == 1 and jobs["animation"] == 2
+
+
+def test_slurm_profile_names_only_rules_that_exist(workdir):
+    """A renamed rule would silently lose its cluster resources or its group."""
+    import yaml
+
+    with open(os.path.join(ROOT, "profiles", "slurm", "config.yaml")) as fh:
+        profile = yaml.safe_load(fh)
+    r = subprocess.run(SNAKEMAKE + ["--list-rules"], cwd=workdir, capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    rules = set(r.stdout.split())
+    named = set(profile["groups"]) | set(profile["set-resources"]) | set(profile["set-threads"])
+    assert named <= rules, named - rules
+    assert profile["slurm-status-command"] == "squeue"  # sacct hangs without accounting
+    assert {"channel_statistics", "disk_statistics", "packing_statistics", "local_velocity_statistics"} <= set(profile["groups"])
+
+
 def test_lint_is_clean():
     r = subprocess.run(SNAKEMAKE + ["--lint"], cwd=ROOT, capture_output=True, text=True)
     assert r.returncode == 0, r.stdout + r.stderr

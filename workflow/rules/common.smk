@@ -114,7 +114,8 @@ def run_config(wildcards):
 
 
 # Which parts of the package each stage runs (a module, or a subpackage folder).
-ENGINE_SOURCES = ("__init__.py", "_numba.py", "config.py", "io.py", "shapes.py", "engine", "contacts")
+ENGINE_SOURCES = ("__init__.py", "_numba.py", "config.py", "io.py", "shapes.py", "engine",
+                  *(f"contacts/{m}.py" for m in ("__init__", "ellipse", "forces", "frames", "rounded_rect")))
 ANALYSIS_SOURCES = ENGINE_SOURCES + ("analysis", "statistics.py")
 PLOT_SOURCES = ("plots",)
 

@@ -38,6 +38,9 @@ properties:
       flow_lag: {type: number, exclusiveMinimum: 0, description: "lag tau of the finite-difference velocities in the disk"}
       local_velocity_lag: {type: number, exclusiveMinimum: 0, description: "time between the two frames of the local velocities (paper: 0.1)"}
       local_velocity_neighbours: {type: integer, minimum: 3, description: "nearest neighbours defining the co-moving frame (paper: 20)"}
+  speed_accuracy:
+    type: object
+    description: "overrides of proliferate.speed_accuracy.DEFAULTS, per study; checked by proliferate.speed_accuracy.settings"
   animation:
     type: object
     additionalProperties: false

@@ -279,6 +279,16 @@ def snapshot_virial(n, ip, fp, x, y, th, g):
 
 
 @jit(calls_parallel=True)
+def largest_contact(n, ip, fp, x, y, th, g):
+    """Largest contact measure of the state: rods the overlap depth, ellipses the chord
+    (what max_overlap / max_chord bound)."""
+    w = work_arrays(max(n, 1))
+    counters = np.zeros(N_COUNTERS, dtype=np.int64)
+    _vmax, _imax, worst, _wi, _wj = _velocities(n, ip, fp, x, y, th, g, w, counters, False)
+    return worst
+
+
+@jit(calls_parallel=True)
 def advance(n, x, y, th, g, gam, ids, next_id, t, t_target, ip, fp, counters):
     """Step from ``t`` until ``t_target`` (reached exactly) or until something stops it.
 
@@ -329,17 +339,27 @@ def advance(n, x, y, th, g, gam, ids, next_id, t, t_target, ip, fp, counters):
         if last:
             dt = t_target - t
         if heun:
-            for i in range(n):
-                xp[i] = x[i] + dt * vx[i]
-                yp[i] = y[i] + dt * vy[i]
-                thp[i] = th[i] + dt * om[i]
-                gp[i] = g[i] + dt * gam[i]
-            if period > 0.0:
+            while True:
                 for i in range(n):
-                    xp[i] -= period * np.floor(xp[i] / period + 0.5)
-            vmax2, imax2, _w, _i, _j = _velocities(n, ip, fp, xp, yp, thp, gp, w2, counters, False)
-            if vmax2 != vmax2 or vmax2 == np.inf:
-                return ERR_NONFINITE, n, next_id, t, imax2, -1, vmax2
+                    xp[i] = x[i] + dt * vx[i]
+                    yp[i] = y[i] + dt * vy[i]
+                    thp[i] = th[i] + dt * om[i]
+                    gp[i] = g[i] + dt * gam[i]
+                if period > 0.0:
+                    for i in range(n):
+                        xp[i] -= period * np.floor(xp[i] / period + 0.5)
+                vmax2, imax2, _w, _i, _j = _velocities(n, ip, fp, xp, yp, thp, gp, w2, counters, False)
+                if vmax2 != vmax2 or vmax2 == np.inf:
+                    return ERR_NONFINITE, n, next_id, t, imax2, -1, vmax2
+                # A contact that forms during the step is invisible to the start-of-step
+                # velocity but dominates the corrector: reject and shrink the step until
+                # the predicted velocity moves nothing more than 2 dx_max.
+                if not adaptive or vmax2 * dt <= 2.0 * fp[F_DXMAX]:
+                    break
+                dt = fp[F_DXMAX] / vmax2
+                if dt < fp[F_DTMIN]:
+                    return ERR_STEP, n, next_id, t, imax2, -1, dt
+                last = False
             vx2 = w2[14]
             vy2 = w2[15]
             om2 = w2[16]

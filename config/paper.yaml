@@ -1,0 +1,20 @@
+# The full sweep, for a cluster: snakemake --profile profiles/slurm --configfile config/paper.yaml
+# The paper gives no domain sizes; these are ours, chosen so that a 15 x 15 packing box
+# fits many times and the disk is several correlation lengths across (docs/model.md).
+# Scale from the measured default run (README): rods ~10 min, ellipses ~0.5-2 h per run
+# on one core; 2 shapes x 15 a_d x 2 geometries x 5 seeds = 300 runs.
+grid:
+  shape: [rod, ellipse]
+  aspect: [0.25, 0.33, 0.5, 0.67, 0.8, 1.0, 1.25, 1.5, 2.0, 2.5, 3.0, 4.0, 5.0, 6.0, 8.0]
+  geometry: [channel, disk]
+  seeds: [0, 1, 2, 3, 4]
+simulation:
+  t_end: 20.0
+  channel_width: 40.0
+  channel_length: 100.0
+  disk_radius: 50.0
+analysis:
+  steady_state_from: 12.0
+  centre_band: 6.0
+animation:
+  every: 4

@@ -1,0 +1,155 @@
+"""Time stepping and stiffness: error against cost on one shared colony state.
+
+A colony is grown to ``t_start`` with the reference stepping, then every method evolves
+that same state for ``duration``. Observables of the end state (channel centre band):
+``Q_yy``, the stress anisotropy ``sigma_xx / sigma_yy``, the packing fraction and the
+largest contact overlap (rods: depth, ellipses: chord; in units of W). Errors are
+against a converged reference (Heun with a much smaller step); cost is wall seconds per
+unit of simulated time (1/<gamma>, about one cell lifetime). A method that blows up is
+stopped by the engine's own checks and recorded with its message, never as a number.
+"""
+
+import os
+import time
+
+import numpy as np
+import xarray as xr
+
+from .. import analysis as A
+from ..config import validate
+from ..engine import dynamics as D
+from ..engine.simulation import Run, State, initial_state
+from ..shapes import particle_length
+
+OBSERVABLES = ("Q_yy", "stress_anisotropy", "packing_fraction", "max_overlap")
+
+
+def _advance_to(run, st, t_target):
+    """Advance ``st`` in place to ``t_target``; returns (status, message, steps)."""
+    steps0 = int(run.counters[D.C_STEPS])
+    while True:
+        status, n, next_id, t, i, j, val = D.advance(
+            st.n, st.x, st.y, st.theta, st.g, st.gamma, st.ids, st.next_id, st.t, t_target,
+            run.ip, run.fp, run.counters)
+        st.n, st.next_id, st.t = n, next_id, t
+        if status == D.NEED_CAPACITY:
+            st.grow(4 * st.n + 64)
+            continue
+        msg = "" if status == D.OK else run._error_message(status, st, i, j, val)
+        return status, msg, int(run.counters[D.C_STEPS]) - steps0
+
+
+def copy_state(st):
+    out = State(st.n, st.x.shape[0])
+    for name in ("x", "y", "theta", "g", "gamma", "ids"):
+        getattr(out, name)[:] = getattr(st, name)
+    out.n, out.next_id, out.t = st.n, st.next_id, st.t
+    return out
+
+
+def colony_state(cfg, t_start):
+    """The colony of ``cfg`` at ``t_start`` (grown with cfg's own stepping)."""
+    run = Run(validate(cfg), os.devnull)
+    st = initial_state(run.cfg)
+    status, msg, _ = _advance_to(run, st, t_start)
+    if status != D.OK:
+        raise RuntimeError(f"preparing the study's colony failed: {msg}")
+    return st
+
+
+def evolve(cfg, st0, duration):
+    """Evolve a copy of ``st0`` for ``duration`` with ``cfg``'s stepping.
+
+    Returns ``(state, seconds, steps, message)``; ``message`` is empty unless the
+    engine stopped the run. A short warm-up run first keeps compilation out of the time.
+    """
+    run = Run(validate(cfg), os.devnull)
+    warm = copy_state(st0)
+    _advance_to(run, warm, st0.t + min(duration, 2 * run.cfg["dt_fixed"], 1e-3))
+    run.counters[:] = 0
+    st = copy_state(st0)
+    t0 = time.perf_counter()
+    status, msg, steps = _advance_to(run, st, st0.t + duration)
+    return st, time.perf_counter() - t0, steps, msg
+
+
+def observables(cfg, st, band):
+    """End-state observables in the channel's central band |y| < band."""
+    c = validate(cfg)
+    run = Run(c, os.devnull)
+    n = st.n
+    x, y, th, g = (np.ascontiguousarray(a[:n]) for a in (st.x, st.y, st.theta, st.g))
+    W = run.fp[D.F_WIDTH]
+    sxx, syy, sxy = D.snapshot_virial(n, run.ip, run.fp, x, y, th, g)
+    s = A.channel_centre_stress(y, sxx, syy, sxy, c["channel_width"], band)
+    length = particle_length(g, c["aspect"], W)
+    areas = A.particle_areas(length, c["shape"], c["aspect"])
+    inside = np.abs(y) < band
+    return {"Q_yy": A.channel_order(y, th, band),
+            "stress_anisotropy": float(s[0] / s[1]),
+            "packing_fraction": float(areas[inside].sum() / (c["channel_width"] * 2 * band)),
+            "max_overlap": float(D.largest_contact(n, run.ip, run.fp, x, y, th, g)) / W}
+
+
+def method_label(m):
+    step = f"dx_max={m['dx_max']:g}" if m["step_control"] == "adaptive" else f"dt={m['dt_fixed']:g}"
+    return f"{m['integrator']} {m['step_control']} {step}"
+
+
+def integrator_study(scene, methods, reference, t_start, duration, band, stiffness_factors=()):
+    """Dataset over ``method`` (and, for the stiffness scan, ``stiffness_factor``).
+
+    ``scene``: run config of the colony (shape, aspect, channel, ...); ``methods`` and
+    ``reference``: dicts of stepping keys (integrator, step_control, dx_max, dt_fixed,
+    dt_max); ``stiffness_factors``: multiples of the scene's stiffness, each run with the
+    scene's own (default) stepping and compared with factor 1.
+    """
+    base = validate(scene)
+    st0 = colony_state(dict(base, **reference), t_start)
+    ref_state, ref_sec, ref_steps, msg = evolve(dict(base, **reference), st0, duration)
+    if msg:
+        raise RuntimeError(f"the reference run failed: {msg}")
+    ref = observables(base, ref_state, band)
+    rows = []
+    for m in methods:
+        cfg = dict(base, **m)
+        st, sec, steps, msg = evolve(cfg, st0, duration)
+        obs = observables(cfg, st, band) if not msg else {k: np.nan for k in OBSERVABLES}
+        rows.append((method_label(validate(cfg)), sec / duration, steps / duration, obs, msg))
+    names = [r[0] for r in rows]
+    data = {
+        "seconds_per_lifetime": ("method", [r[1] for r in rows], {"units": "s", "long_name": "wall time per unit simulated time"}),
+        "steps_per_lifetime": ("method", [r[2] for r in rows], {"units": "1"}),
+        "failed": ("method", [bool(r[4]) for r in rows]),
+        "message": ("method", [r[4] for r in rows]),
+    }
+    for k in OBSERVABLES:
+        vals = np.array([r[3][k] for r in rows])
+        data[k] = ("method", vals, {"units": "1"})
+        data[f"{k}_error"] = ("method", np.abs(vals - ref[k]), {"units": "1", "long_name": f"|{k} - reference|"})
+        data[f"{k}_reference"] = ((), ref[k])
+    ds = xr.Dataset(data, coords={"method": names,
+                                  "integrator": ("method", [m["integrator"] for m in methods]),
+                                  "step_control": ("method", [m["step_control"] for m in methods])})
+    ds.attrs.update(shape=base["shape"], aspect=float(base["aspect"]), n_particles=int(st0.n), t_start=float(t_start),
+                    duration=float(duration), band=float(band), reference=method_label(validate(dict(base, **reference))),
+                    reference_seconds_per_lifetime=ref_sec / duration)
+    if stiffness_factors:
+        ds = ds.merge(_stiffness_scan(base, st0, duration, band, stiffness_factors))
+    return ds
+
+
+def _stiffness_scan(base, st0, duration, band, factors):
+    key = "rod_stiffness" if base["shape"] == "rod" else "ellipse_stiffness"
+    rows = []
+    for f in factors:
+        cfg = dict(base, **{key: base[key] * f})
+        st, sec, steps, msg = evolve(cfg, st0, duration)
+        obs = observables(cfg, st, band) if not msg else {k: np.nan for k in OBSERVABLES}
+        rows.append((sec / duration, steps / duration, obs, msg))
+    data = {"stiffness_seconds_per_lifetime": ("stiffness_factor", [r[0] for r in rows], {"units": "s"}),
+            "stiffness_steps_per_lifetime": ("stiffness_factor", [r[1] for r in rows], {"units": "1"}),
+            "stiffness_message": ("stiffness_factor", [r[3] for r in rows])}
+    for k in OBSERVABLES:
+        data[f"stiffness_{k}"] = ("stiffness_factor", [r[2][k] for r in rows], {"units": "1"})
+    return xr.Dataset(data, coords={"stiffness_factor": ("stiffness_factor", list(factors), {"long_name": f"multiple of {key} = {base[key]:g}"})})

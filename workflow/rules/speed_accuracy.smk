@@ -1,0 +1,130 @@
+# The speed/accuracy study (issue 6): `snakemake speed_accuracy`.
+from proliferate.speed_accuracy import settings as speed_accuracy_settings
+
+SA = speed_accuracy_settings(config.get("speed_accuracy"))
+SA_DIR = "results/speed_accuracy"
+SA_FIGURES = ("integrators", "stiffness", "contacts", "scaling", "scene")
+
+
+def sa_scene_runs():
+    s = SA["scene"]
+    return [f"{SA_DIR}/scene/stats/{shape}_w{fmt(w)}.nc" for shape in s["shapes"] for w in s["widths"]]
+
+
+rule speed_accuracy:
+    input:
+        expand(f"{SA_DIR}/{{name}}.{{ext}}", name=SA_FIGURES, ext=("png", "pdf")),
+
+
+rule sa_integrators:
+    output:
+        f"{SA_DIR}/integrators_{{shape}}.nc",
+    input:
+        src=package_sources(ENGINE_SOURCES + ("analysis", "speed_accuracy")),
+        compiled="results/.kernels_compiled",
+    params:
+        study=lambda wc: SA["integrators"],
+    wildcard_constraints:
+        shape="rod|ellipse",
+    threads: 1
+    log:
+        "logs/speed_accuracy/integrators_{shape}.log",
+    benchmark:
+        "benchmarks/speed_accuracy/integrators_{shape}.tsv"
+    script:
+        "../scripts/sa_integrators.py"
+
+
+rule sa_contacts:
+    output:
+        f"{SA_DIR}/contacts.nc",
+    input:
+        src=package_sources(("contacts", "speed_accuracy")),
+    params:
+        study=SA["contacts"],
+    threads: 1
+    log:
+        "logs/speed_accuracy/contacts.log",
+    script:
+        "../scripts/sa_contacts.py"
+
+
+rule sa_scaling:
+    output:
+        f"{SA_DIR}/scaling.nc",
+    input:
+        src=package_sources(ENGINE_SOURCES + ("bench.py", "speed_accuracy")),
+        compiled="results/.kernels_compiled",
+    params:
+        study=SA["scaling"],
+    threads: workflow.cores
+    log:
+        "logs/speed_accuracy/scaling.log",
+    script:
+        "../scripts/sa_scaling.py"
+
+
+rule sa_scene_simulate:
+    output:
+        f"{SA_DIR}/scene/runs/{{shape}}_w{{width}}.nc",
+    input:
+        src=package_sources(ENGINE_SOURCES),
+        compiled="results/.kernels_compiled",
+    params:
+        cfg=lambda wc: dict(SIMULATION, shape=wc.shape, geometry="channel", aspect=float(SA["scene"]["shapes"][wc.shape]),
+                            channel_width=float(wc.width), channel_length=1.5 * float(wc.width), t_end=float(SA["scene"]["t_end"]),
+                            seed=0, threads=1),
+    wildcard_constraints:
+        shape="rod|ellipse",
+    threads: 1
+    log:
+        "logs/speed_accuracy/scene_{shape}_w{width}.log",
+    benchmark:
+        "benchmarks/speed_accuracy/scene_{shape}_w{width}.tsv"
+    script:
+        "../scripts/simulate.py"
+
+
+rule sa_scene_statistics:
+    output:
+        f"{SA_DIR}/scene/stats/{{shape}}_w{{width}}.nc",
+    input:
+        traj=f"{SA_DIR}/scene/runs/{{shape}}_w{{width}}.nc",
+        src=package_sources(ANALYSIS_SOURCES + ("speed_accuracy",)),
+    params:
+        study=SA["scene"],
+    log:
+        "logs/speed_accuracy/scene_stats_{shape}_w{width}.log",
+    script:
+        "../scripts/sa_scene_statistics.py"
+
+
+rule sa_scene:
+    output:
+        f"{SA_DIR}/scene.nc",
+    input:
+        stats=sa_scene_runs(),
+        src=package_sources(("speed_accuracy",)),
+    log:
+        "logs/speed_accuracy/scene.log",
+    script:
+        "../scripts/sa_aggregate_scene.py"
+
+
+rule sa_figures:
+    output:
+        report(multiext(f"{SA_DIR}/integrators", ".png", ".pdf"), caption="../report/sa_integrators.rst", category="Speed and accuracy"),
+        report(multiext(f"{SA_DIR}/stiffness", ".png", ".pdf"), caption="../report/sa_stiffness.rst", category="Speed and accuracy"),
+        report(multiext(f"{SA_DIR}/contacts", ".png", ".pdf"), caption="../report/sa_contacts.rst", category="Speed and accuracy"),
+        report(multiext(f"{SA_DIR}/scaling", ".png", ".pdf"), caption="../report/sa_scaling.rst", category="Speed and accuracy"),
+        report(multiext(f"{SA_DIR}/scene", ".png", ".pdf"), caption="../report/sa_scene.rst", category="Speed and accuracy"),
+    input:
+        integrators=expand(f"{SA_DIR}/integrators_{{shape}}.nc", shape=list(SA["integrators"]["shapes"])),
+        contacts=f"{SA_DIR}/contacts.nc",
+        scaling=f"{SA_DIR}/scaling.nc",
+        scene=f"{SA_DIR}/scene.nc",
+        src=package_sources(PLOT_SOURCES + ("speed_accuracy",)),
+    log:
+        "logs/speed_accuracy/figures.log",
+    script:
+        "../scripts/sa_figures.py"

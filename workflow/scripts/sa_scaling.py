@@ -1,0 +1,9 @@
+"""Thin adapter: cost per particle-step against N."""
+import os
+
+os.environ["NUMBA_NUM_THREADS"] = str(snakemake.threads)  # before numba is imported
+
+from proliferate.speed_accuracy.scaling import scaling_study  # noqa: E402
+
+s = snakemake.params.study
+scaling_study(sizes=s["sizes"], a_d=s["a_d"], threads=snakemake.threads).to_netcdf(snakemake.output[0])
