@@ -48,17 +48,18 @@ def _time_per_call(solver, cases, repeat=3):
     return best
 
 
-def contact_study(n_cases=40, seed=11):
+def contact_study(n_cases=40, seed=11, categories=CATEGORIES):
     """Dataset over (solver, category): ``failures`` by kind, ``failure_rate``,
     ``ns_per_call``; ``cases`` per category."""
+    categories = list(categories)
     from ..contacts.reference import as_float, evaluate_case, reference_points  # mpmath: only here
 
     rng = np.random.default_rng(0)
     names = list(SOLVERS)
-    fails = np.zeros((len(names), len(CATEGORIES), len(FAILURES)))
-    ns = np.zeros((len(names), len(CATEGORIES)))
+    fails = np.zeros((len(names), len(categories), len(FAILURES)))
+    ns = np.zeros((len(names), len(categories)))
     ellipse_intersections(*generate_cases("generic", 1, seed=0)[0])  # compile outside the timing
-    for c, cat in enumerate(CATEGORIES):
+    for c, cat in enumerate(categories):
         cases = generate_cases(cat, n_cases, seed=seed)
         refs = [as_float(reference_points(e1, e2)) for e1, e2 in cases]
         for s, name in enumerate(names):
@@ -73,6 +74,6 @@ def contact_study(n_cases=40, seed=11):
         {"failures": (("solver", "category", "kind"), fails, {"long_name": "failed cases by first failure"}),
          "failure_rate": (("solver", "category"), fails.sum(axis=2) / n_cases, {"units": "1"}),
          "ns_per_call": (("solver", "category"), ns, {"units": "ns", "long_name": "time per pair, called from Python"})},
-        coords={"solver": names, "category": list(CATEGORIES), "kind": list(FAILURES)},
+        coords={"solver": names, "category": categories, "kind": list(FAILURES)},
         attrs={"cases": int(n_cases), "seed": int(seed)},
     )

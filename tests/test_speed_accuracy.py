@@ -1,0 +1,100 @@
+"""The speed/accuracy study's machinery on tiny inputs (the study itself runs in the
+workflow target ``speed_accuracy``)."""
+
+import numpy as np
+import pytest
+import xarray as xr
+
+from proliferate.engine.simulation import Run
+from proliferate.speed_accuracy import DEFAULTS, plots, settings
+from proliferate.speed_accuracy.contacts import contact_study, naive_local_intersections
+from proliferate.speed_accuracy.integrators import integrator_study
+from proliferate.speed_accuracy.scaling import scaling_study
+from proliferate.speed_accuracy.scene import aggregate_scene, scene_statistics
+
+SCENE = dict(shape="rod", aspect=2.0, geometry="channel", channel_width=8.0, channel_length=10.0, seed=1, dt_max=0.02)
+REFERENCE = dict(integrator="heun", step_control="adaptive", dx_max=0.002)
+
+
+def test_settings_override_key_by_key_and_name_unknown_keys():
+    s = settings({"contacts": {"cases": 5}})
+    assert s["contacts"] == {"cases": 5, "seed": DEFAULTS["contacts"]["seed"]}
+    assert s["scene"] == DEFAULTS["scene"]
+    with pytest.raises(ValueError, match="unknown study 'contact'.*contacts"):
+        settings({"contact": {}})
+    with pytest.raises(ValueError, match="'speed_accuracy.scaling': unknown key 'size'"):
+        settings({"scaling": {"size": [10]}})
+
+
+@pytest.fixture(scope="module")
+def integrators(tmp_path_factory):
+    methods = [REFERENCE, dict(integrator="euler", step_control="adaptive", dx_max=0.005),
+               dict(integrator="euler", step_control="fixed", dt_fixed=2e-3)]
+    ds = integrator_study(SCENE, methods, REFERENCE, t_start=2.0, duration=0.1, band=2.0, stiffness_factors=(0.5, 1.0))
+    path = str(tmp_path_factory.mktemp("sa") / "integrators_rod.nc")
+    ds.to_netcdf(path)
+    return ds, path
+
+
+def test_integrator_study_compares_against_the_reference_and_records_failures(integrators):
+    ds, _ = integrators
+    ref = ds.isel(method=0)
+    for k in ("Q_yy", "stress_anisotropy", "packing_fraction", "max_overlap"):
+        assert float(ref[f"{k}_error"]) == 0.0  # the reference itself: deterministic, bit for bit
+    euler = ds.isel(method=1)
+    assert not bool(euler["failed"]) and np.isfinite(float(euler["Q_yy_error"]))
+    broken = ds.isel(method=2)  # a fixed step far beyond the stability limit
+    assert bool(broken["failed"]) and "max_overlap" in str(broken["message"]) + "non-finite"
+    assert np.isnan(float(broken["Q_yy"]))  # never a number from a run that blew up
+    # stiffness factor 1 with the scene's own stepping is the adaptive Euler default run
+    assert ds["stiffness_factor"].values.tolist() == [0.5, 1.0]
+    assert np.all(np.isfinite(ds["stiffness_Q_yy"]))
+    assert float(ds["stiffness_steps_per_lifetime"].sel(stiffness_factor=0.5)) < float(
+        ds["stiffness_steps_per_lifetime"].sel(stiffness_factor=1.0))  # softer: fewer steps
+
+
+def test_contact_study_flags_the_naive_quartic_and_not_the_robust_kernel():
+    ds = contact_study(n_cases=3, categories=("far_from_origin", "generic"))
+    assert ds["failure_rate"].sel(solver="robust").max() == 0
+    assert float(ds["failure_rate"].sel(solver="naive", category="far_from_origin")) > 0
+    # solving in the first ellipse's frame removes the cancellation far from the origin
+    assert float(ds["failure_rate"].sel(solver="naive_local", category="far_from_origin")) == 0
+    assert np.all(ds["ns_per_call"] > 0)
+
+
+def test_naive_local_solver_maps_its_points_back():
+    e1, e2 = (3.0, -2.0, 1.0, 0.5, 0.3), (3.5, -2.2, 0.8, 0.4, 1.2)
+    pts = naive_local_intersections(e1, e2)
+    assert len(pts) in (2, 4)
+    for cx, cy, a, b, t in (e1, e2):
+        c, s = np.cos(t), np.sin(t)
+        u = (c * (pts[:, 0] - cx) + s * (pts[:, 1] - cy)) / a
+        v = (-s * (pts[:, 0] - cx) + c * (pts[:, 1] - cy)) / b
+        np.testing.assert_allclose(u * u + v * v, 1.0, atol=1e-9)
+
+
+def test_scaling_study_and_scene_study_and_their_figures(integrators, tmp_path):
+    sc = scaling_study(sizes=(300, 600), shapes=("rod",), work=3000, threads=1)
+    assert sc["ns_per_particle_step"].dims == ("shape", "n") and np.all(sc["ns_per_particle_step"] > 0)
+    sc.to_netcdf(tmp_path / "scaling.nc")
+    stats = []
+    for w in (8.0, 10.0):
+        out = str(tmp_path / f"run{w:g}.nc")
+        Run(dict(shape="rod", aspect=2.0, geometry="channel", channel_width=w, channel_length=10.0, t_end=3.0, seed=2), out).run()
+        ds = scene_statistics(out, window_ends=(2.0, 3.0), span=1.0, band=2.0)
+        assert ds["Q_yy"].dims == ("window_end",) and np.all(np.abs(ds["Q_yy"]) <= 1)
+        p = str(tmp_path / f"stats{w:g}.nc")
+        ds.to_netcdf(p)
+        stats.append(p)
+    agg = aggregate_scene(stats)
+    assert agg["Q_yy"].dims == ("shape", "width", "window_end") and agg["width"].values.tolist() == [8.0, 10.0]
+    agg.to_netcdf(tmp_path / "scene.nc")
+    cs = contact_study(n_cases=1, categories=("generic",))
+    cs.to_netcdf(tmp_path / "contacts.nc")
+    _, ipath = integrators
+    files = (plots.integrator_figure([ipath], str(tmp_path / "i")) + plots.stiffness_figure([ipath], str(tmp_path / "s"))
+             + plots.contacts_figure(str(tmp_path / "contacts.nc"), str(tmp_path / "c"))
+             + plots.scaling_figure(str(tmp_path / "scaling.nc"), str(tmp_path / "n"))
+             + plots.scene_figure(str(tmp_path / "scene.nc"), str(tmp_path / "sc")))
+    assert len(files) == 10 and all((tmp_path / f).stat().st_size > 1000 for f in files)
+    assert xr.load_dataset(ipath).attrs["reference"].startswith("heun adaptive")
