@@ -2,41 +2,25 @@
 
 Run: python tests/report_ellipse_accuracy.py [cases per category]
 A case fails if the count is odd, the count is wrong (unless the true chord is below
-1e-7 of the size), or a point is off by more than 16x its one-ulp input spread.
-Prints one JSON line per category; the speed/accuracy study reuses this judge.
+1e-7 of the size), or a point is off by more than 16x its one-ulp input spread. Prints
+one JSON line per category; the same study, as netCDF and a chart, is part of
+``snakemake speed_accuracy`` (proliferate.speed_accuracy.contacts).
 """
 
 import json
-import os
 import sys
-import time
 
-import numpy as np
-
-sys.path.insert(0, os.path.dirname(__file__))
-from reference_ellipse import as_float, evaluate_case, reference_points  # noqa: E402
-
-from proliferate.contacts import ellipse_intersections  # noqa: E402
-from proliferate.contacts.adversarial import CATEGORIES, generate_cases, naive_intersections  # noqa: E402
+from proliferate.speed_accuracy.contacts import contact_study
 
 
 def main(n=40):
-    rng = np.random.default_rng(0)
-    for cat in CATEGORIES:
-        cases = generate_cases(cat, n, seed=11)
-        refs = [as_float(reference_points(e1, e2)) for e1, e2 in cases]
-        row = {"category": cat, "cases": n}
-        for name, solver in (("robust", ellipse_intersections), ("naive", naive_intersections)):
-            fails = {"odd": 0, "count": 0, "points": 0}
-            for (e1, e2), ref in zip(cases, refs):
-                r = evaluate_case(e1, e2, solver, rng, reference=ref)
-                if not r["even"]:
-                    fails["odd"] += 1
-                elif not r["count_ok"]:
-                    fails["count"] += 1
-                elif not r["points_ok"]:
-                    fails["points"] += 1
-            row[name] = fails
+    ds = contact_study(n_cases=n)
+    for cat in ds["category"].values:
+        row = {"category": str(cat), "cases": n}
+        for solver in ds["solver"].values:
+            f = ds["failures"].sel(solver=solver, category=cat)
+            row[str(solver)] = {str(k): int(f.sel(kind=k)) for k in ds["kind"].values}
+            row[f"{solver}_ns_per_call"] = round(float(ds["ns_per_call"].sel(solver=solver, category=cat)))
         print(json.dumps(row), flush=True)
 
 

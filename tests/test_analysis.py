@@ -86,6 +86,17 @@ def test_damped_oscillation_is_fitted_back_within_errors(a, omega, mu):
     assert 0 < fit["mu"] <= 1
 
 
+def test_fit_flags_a_correlation_dying_within_the_first_bin():
+    """Seen at a_d = 2: c = 0.9 in the first bin, noise after. The model can only follow
+    it with a short decay and an amplitude extrapolated far above 1; the fit says so."""
+    rng = np.random.default_rng(12)
+    r = np.arange(0.75, 9.0, 0.5)
+    c = np.where(r < 1.0, 0.9, rng.normal(0, 0.03, r.size))
+    fit = fit_damped_oscillation(r, c)
+    assert not fit["resolved"] and 1.0 / (fit["omega"] * fit["mu"]) < 0.5
+    assert fit_damped_oscillation(r, damped_oscillation(r, 0.8, 0.3, 1.0))["resolved"]
+
+
 def test_fit_ignores_empty_bins_and_needs_data():
     r = np.linspace(0.5, 10, 20)
     c = damped_oscillation(r, 0.8, 0.5, 1.0)

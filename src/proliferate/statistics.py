@@ -134,6 +134,7 @@ def disk_statistics(path, t_min, lag=0.2, angle_bins=18, r_edges=None, every=5):
         fit = A.fit_damped_oscillation(r_mid, corr, weights=counts)
     except ValueError:
         fit = {k: np.nan for k in ("a", "omega", "mu", "a_err", "omega_err", "mu_err")}
+        fit["resolved"] = False
     u = {"units": "1"}
     ds = xr.Dataset(
         {
@@ -147,6 +148,7 @@ def disk_statistics(path, t_min, lag=0.2, angle_bins=18, r_edges=None, every=5):
         coords={"angle": ("angle", 0.5 * (a_edges[1:] + a_edges[:-1]), {"units": "degree"}),
                 "r": ("r", r_mid, {**u, "long_name": "pair distance"})},
     )
+    ds["corr_resolved"] = ((), float(fit["resolved"]), {**u, "long_name": "1 if the fitted decay length reaches the bin spacing, else 0 (a is then an extrapolation)"})
     for key in ("a", "omega", "mu"):
         ds[f"corr_{key}"] = ((), float(fit[key]), {**u, "long_name": f"damped-oscillation fit: {key}"})
         ds[f"corr_{key}_err"] = ((), float(fit[f"{key}_err"]), {**u, "long_name": f"standard error of corr_{key}"})

@@ -68,7 +68,9 @@ def fit_damped_oscillation(r, c, weights=None):
     ``mu = 1`` is an interior-smooth point rather than a singular bound.  A soft-L1 loss
     keeps noisy tails from dominating; several starts, the best kept.  Returns a dict
     with ``a, omega, mu`` and their standard errors ``a_err, omega_err, mu_err`` (for
-    ``mu`` the change when ``phi`` moves by one standard error), and ``cost``.
+    ``mu`` the change when ``phi`` moves by one standard error), ``cost``, and
+    ``resolved``: whether the decay length ``1/(omega mu)`` reaches the bin spacing (if
+    not, c(r) dies within one bin and ``a`` is an extrapolation, not a measurement).
     """
     r = np.asarray(r, dtype=float)
     c = np.asarray(c, dtype=float)
@@ -113,5 +115,8 @@ def fit_damped_oscillation(r, c, weights=None):
     mu = float(np.cos(phi))
     dphi = err[2]
     mu_err = float(max(abs(np.cos(max(phi - dphi, 0.0)) - mu), abs(np.cos(min(phi + dphi, np.pi / 2)) - mu)))
+    # A decay shorter than the bin spacing is seen in one bin only: its length is an
+    # upper bound and the amplitude an extrapolation (a ~ 100 at a_d = 2), not a result.
+    resolved = bool(1.0 / (omega * mu) >= np.min(np.diff(np.sort(r))))
     return {"a": float(a), "omega": float(omega), "mu": mu, "a_err": float(err[0]),
-            "omega_err": float(err[1]), "mu_err": mu_err, "cost": float(best.cost)}
+            "omega_err": float(err[1]), "mu_err": mu_err, "cost": float(best.cost), "resolved": resolved}

@@ -69,8 +69,13 @@ def figure3(disk_nc, snapshots_nc, stem):
             st = SHAPE_STYLE[str(shape)]
             m, e = seed_mean_and_spread(fn(ds.sel(shape=shape)))
             ax.errorbar(aspects, m, yerr=e, color=st["color"], marker=st["marker"], label=st["label"], capsize=2)
+            if "corr_resolved" in ds:
+                # open markers: c(r) died within one bin, the fit's length is only an upper bound
+                unresolved = ds["corr_resolved"].sel(shape=shape).mean("seed") < 1
+                ax.plot(aspects[unresolved.values], m.values[unresolved.values], st["marker"], color="white",
+                        ms=3.5, zorder=4, label="_nolegend_")
         aspect_axis(ax, aspects)
         ax.set(ylabel=label)
         ax.set_title(tag, loc="left")
-        ax.legend(frameon=False, fontsize=8)
+        ax.legend(frameon=False, fontsize=8, title="open: decay within one bin", title_fontsize=7)
     return save_figure(fig, stem)
