@@ -4,6 +4,7 @@ import os
 from snakemake.utils import validate as validate_schema
 
 from proliferate.config import ConfigError, validate as validate_simulation
+from proliferate.speed_accuracy import settings as speed_accuracy_settings
 
 validate_schema(config, "../schemas/config.schema.yaml")
 try:
@@ -129,3 +130,14 @@ def package_sources(parts):
         path = os.path.join(root, part)
         files += glob.glob(os.path.join(path, "**", "*.py"), recursive=True) if os.path.isdir(path) else [path]
     return sorted(files)
+
+
+# The speed/accuracy target (workflow/rules/speed_accuracy.smk)
+SA = speed_accuracy_settings(config.get("speed_accuracy"))
+SA_DIR = "results/speed_accuracy"
+SA_FIGURES = ("integrators", "stiffness", "contacts", "scaling", "scene")
+
+
+def sa_scene_runs():
+    s = SA["scene"]
+    return [f"{SA_DIR}/scene/stats/{shape}_w{fmt(w)}.nc" for shape in s["shapes"] for w in s["widths"]]

@@ -1,14 +1,4 @@
 # The speed/accuracy study (issue 6): `snakemake speed_accuracy`.
-from proliferate.speed_accuracy import settings as speed_accuracy_settings
-
-SA = speed_accuracy_settings(config.get("speed_accuracy"))
-SA_DIR = "results/speed_accuracy"
-SA_FIGURES = ("integrators", "stiffness", "contacts", "scaling", "scene")
-
-
-def sa_scene_runs():
-    s = SA["scene"]
-    return [f"{SA_DIR}/scene/stats/{shape}_w{fmt(w)}.nc" for shape in s["shapes"] for w in s["widths"]]
 
 
 rule speed_accuracy:
@@ -31,6 +21,8 @@ rule sa_integrators:
         "logs/speed_accuracy/integrators_{shape}.log",
     benchmark:
         "benchmarks/speed_accuracy/integrators_{shape}.tsv"
+    conda:
+        "../envs/proliferate.yaml"
     script:
         "../scripts/sa_integrators.py"
 
@@ -45,6 +37,8 @@ rule sa_contacts:
     threads: 1
     log:
         "logs/speed_accuracy/contacts.log",
+    conda:
+        "../envs/proliferate.yaml"
     script:
         "../scripts/sa_contacts.py"
 
@@ -60,6 +54,8 @@ rule sa_scaling:
     threads: workflow.cores
     log:
         "logs/speed_accuracy/scaling.log",
+    conda:
+        "../envs/proliferate.yaml"
     script:
         "../scripts/sa_scaling.py"
 
@@ -81,6 +77,8 @@ rule sa_scene_simulate:
         "logs/speed_accuracy/scene_{shape}_w{width}.log",
     benchmark:
         "benchmarks/speed_accuracy/scene_{shape}_w{width}.tsv"
+    conda:
+        "../envs/proliferate.yaml"
     script:
         "../scripts/simulate.py"
 
@@ -95,6 +93,8 @@ rule sa_scene_statistics:
         study=SA["scene"],
     log:
         "logs/speed_accuracy/scene_stats_{shape}_w{width}.log",
+    conda:
+        "../envs/proliferate.yaml"
     script:
         "../scripts/sa_scene_statistics.py"
 
@@ -107,6 +107,8 @@ rule sa_scene:
         src=package_sources(("speed_accuracy",)),
     log:
         "logs/speed_accuracy/scene.log",
+    conda:
+        "../envs/proliferate.yaml"
     script:
         "../scripts/sa_aggregate_scene.py"
 
@@ -126,5 +128,7 @@ rule sa_figures:
         src=package_sources(PLOT_SOURCES + ("speed_accuracy",)),
     log:
         "logs/speed_accuracy/figures.log",
+    conda:
+        "../envs/proliferate.yaml"
     script:
         "../scripts/sa_figures.py"
