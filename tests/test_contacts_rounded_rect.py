@@ -147,7 +147,7 @@ def test_swap_translation_rotation_invariance():
         sd, p1, p2 = rounded_rect_contact(r1, r2)
         sds, q2, q1 = rounded_rect_contact(r2, r1)
         d, nrm = p1 - p2, rounded_rect_contact_normal(r1, r2)
-    assert np.allclose(d[0] * nrm[1] - d[1] * nrm[0], 0, atol=1e-12)  # parallel
+        assert np.allclose(d[0] * nrm[1] - d[1] * nrm[0], 0, atol=1e-12)  # parallel
         assert sds == pytest.approx(sd, abs=1e-12)
         if sd > 1e-9:  # closest points are unique (or the midpoint rule) when disjoint
             assert np.allclose(q1, p1, atol=1e-9) and np.allclose(q2, p2, atol=1e-9)
