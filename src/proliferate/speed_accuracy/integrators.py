@@ -9,6 +9,7 @@ unit of simulated time (1/<gamma>, about one cell lifetime). A method that blows
 stopped by the engine's own checks and recorded with its message, never as a number.
 """
 
+import logging
 import os
 import time
 
@@ -22,6 +23,7 @@ from ..engine.simulation import Run, State, initial_state
 from ..shapes import particle_length
 
 OBSERVABLES = ("Q_yy", "stress_anisotropy", "packing_fraction", "max_overlap")
+log = logging.getLogger("proliferate")
 
 
 def _advance_to(run, st, t_target):
@@ -106,16 +108,20 @@ def integrator_study(scene, methods, reference, t_start, duration, band, stiffne
     """
     base = validate(scene)
     st0 = colony_state(dict(base, **reference), t_start)
+    log.info("%s colony at t = %g: %d particles", base["shape"], t_start, st0.n)
     ref_state, ref_sec, ref_steps, msg = evolve(dict(base, **reference), st0, duration)
     if msg:
         raise RuntimeError(f"the reference run failed: {msg}")
     ref = observables(base, ref_state, band)
+    log.info("reference %s: %.1f s", method_label(validate(dict(base, **reference))), ref_sec)
     rows = []
-    for m in methods:
+    for k, m in enumerate(methods):
         cfg = dict(base, **m)
         st, sec, steps, msg = evolve(cfg, st0, duration)
         obs = observables(cfg, st, band) if not msg else {k: np.nan for k in OBSERVABLES}
         rows.append((method_label(validate(cfg)), sec / duration, steps / duration, obs, msg))
+        log.info("method %d/%d %s: %.2f s, %d steps%s", k + 1, len(methods), rows[-1][0], sec, steps,
+                 f", stopped: {msg[:80]}" if msg else "")
     names = [r[0] for r in rows]
     data = {
         "seconds_per_lifetime": ("method", [r[1] for r in rows], {"units": "s", "long_name": "wall time per unit simulated time"}),
