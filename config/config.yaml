@@ -6,9 +6,9 @@ grid:
   seeds: [0]
 # Any key of `proliferate params` (defaults apply to the rest).
 simulation:
-  t_end: 12.0
+  t_end: 14.0             # scene-size study: a 20-wide channel is steady from t ~ 10
 analysis:
-  steady_state_from: 8.0  # frames from this time on enter the statistics
+  steady_state_from: 10.0 # frames from this time on enter the statistics
   centre_band: 3.0        # half-width of the channel's central band
 animation:
   every: 2                # every second frame (0.2 apart): a 3 MB GIF per run

@@ -74,7 +74,7 @@ def test_naive_local_solver_maps_its_points_back():
 
 
 def test_scaling_study_and_scene_study_and_their_figures(integrators, tmp_path):
-    sc = scaling_study(sizes=(300, 600), shapes=("rod",), work=3000, threads=1)
+    sc = scaling_study(sizes=(300, 600), shapes=("rod",), work=3000, threads=1, repeats=1)
     assert sc["ns_per_particle_step"].dims == ("shape", "n") and np.all(sc["ns_per_particle_step"] > 0)
     sc.to_netcdf(tmp_path / "scaling.nc")
     stats = []

@@ -16,7 +16,7 @@ for _key in ("shape", "aspect", "geometry", "seed"):
         raise ValueError(f"config 'simulation': '{_key}' is set by the grid; put it under 'grid'")
 
 
-ANALYSIS_DEFAULTS = {"steady_state_from": 8.0, "centre_band": 3.0, "profile_bins": 12, "flow_lag": 0.2,
+ANALYSIS_DEFAULTS = {"steady_state_from": 10.0, "centre_band": 3.0, "profile_bins": 12, "flow_lag": 0.2,
                      "local_velocity_lag": 0.1, "local_velocity_neighbours": 20}
 ANIMATION = dict({"every": 1, "fps": 12}, **(config.get("animation") or {}))
 ANALYSIS = dict(ANALYSIS_DEFAULTS, **(config.get("analysis") or {}))
