@@ -3,6 +3,7 @@ against time per pair, cost against N, and scene size."""
 
 import numpy as np
 import xarray as xr
+from matplotlib.ticker import NullFormatter
 
 from ..plots.common import SHAPE_STYLE, plt, save_figure
 from .integrators import OBSERVABLES
@@ -27,11 +28,12 @@ def integrator_figure(paths, stem):
                 cost, err = sub["seconds_per_lifetime"].values, sub[f"{obs}_error"].values
                 ax.loglog(cost[ok], np.maximum(err[ok], 1e-12), marker=marker, color=colour, ls="-",
                           label=f"{key[0]} {key[1]}")
-                for c in cost[~ok.values]:
-                    ax.axvline(c, color=colour, ls=":", lw=0.8)  # stopped by the engine
+            ax.xaxis.set_minor_formatter(NullFormatter())
             ax.set(xlabel="wall time per lifetime [s]", ylabel=f"|error| of {obs}")
             ax.set_title(f"{ds.attrs['shape']}s, a_d = {ds.attrs['aspect']:g}, N = {ds.attrs['n_particles']}", fontsize=9, loc="left")
-        row[0].legend(frameon=False, fontsize=7, title="dotted: stopped by the engine", title_fontsize=7)
+        stopped = [str(m) for m, f in zip(ds["method"].values, ds["failed"].values) if f]
+        row[0].legend(frameon=False, fontsize=7, title="stopped by the engine: " + (", ".join(stopped) or "none"),
+                      title_fontsize=7)
     return save_figure(fig, stem)
 
 
