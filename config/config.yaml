@@ -11,4 +11,7 @@ analysis:
   steady_state_from: 10.0 # frames from this time on enter the statistics
   centre_band: 3.0        # half-width of the channel's central band
 animation:
-  every: 2                # every second frame (0.2 apart): a 3 MB GIF per run
+  every: 2                # every second frame (0.2 apart): a 2 MB GIF per run
+  runs:                   # microdomains of prolate rods; an oblate ellipse disk
+    - {shape: rod, geometry: channel, aspect: 4.0, seed: 0}
+    - {shape: ellipse, geometry: disk, aspect: 0.5, seed: 0}

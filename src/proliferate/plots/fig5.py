@@ -39,9 +39,9 @@ def _sketch(ax, ds, shape, letter):
     draw_particles(ax, shape, sub["sketch_x"].values, sub["sketch_y"].values, sub["sketch_theta"].values,
                    sub["sketch_length"].values, float(sub["sketch_width"]), float(sub["sketch_corner_radius"]),
                    linewidth=0.5, facecolor="0.85")
-    # arrows scaled so the fastest is two particle widths long
+    # arrows scaled so the fastest is one particle width long
     vmax = float(np.max(np.hypot(sub["sketch_vx"], sub["sketch_vy"])))
-    scale = vmax / (2.0 * float(sub["sketch_width"])) if vmax > 0 else 1.0
+    scale = vmax / float(sub["sketch_width"]) if vmax > 0 else 1.0
     ax.quiver(sub["sketch_x"], sub["sketch_y"], sub["sketch_vx"], sub["sketch_vy"], angles="xy", scale_units="xy",
               scale=scale, color="tab:red", width=0.008, zorder=3)
     span = float(np.max(np.abs(np.concatenate([sub["sketch_x"], sub["sketch_y"]])))) + float(sub["sketch_length"].max())
