@@ -84,6 +84,19 @@ def test_bad_config_is_refused_with_the_key(workdir, tmp_path):
     assert r.returncode != 0 and "dx_maxx" in (r.stdout + r.stderr)
 
 
+def test_animations_never_add_simulations_outside_the_grid(workdir, tmp_path):
+    """The default config's animation.runs are merged into any --configfile; those not in
+    the grid are dropped (with a message) and the grid's own runs animated instead."""
+    cfg = tmp_path / "g.yaml"
+    cfg.write_text("grid: {shape: [ellipse], aspect: [3], geometry: [channel], seeds: [0]}\n")
+    r = _dry(workdir, "--configfile", str(cfg))
+    assert r.returncode == 0, r.stderr
+    jobs = _jobs(r.stdout)
+    assert jobs["simulate"] == 1 and jobs["animation"] == 1
+    assert "results/animations/ellipse_channel_ad3_seed0.gif" in r.stdout
+    assert "'animation.runs': rod_channel_ad4_seed0 is not in the grid" in r.stderr
+
+
 def test_float_spellings_name_the_same_run(workdir, tmp_path):
     a = tmp_path / "a.yaml"
     a.write_text("grid: {shape: [rod], aspect: [1, 1.0, 2.50], geometry: [disk], seeds: [0]}\n")

@@ -1,5 +1,6 @@
 import glob
 import os
+import sys
 
 from snakemake.utils import validate as validate_schema
 
@@ -69,9 +70,16 @@ def local_velocity_stats():
 
 
 def animated_runs():
-    """Runs to animate: the config's list, or the first channel and first disk run."""
-    if "runs" in ANIMATION:
-        return [run_name(r["shape"], r["geometry"], r["aspect"], r["seed"]) for r in ANIMATION["runs"]]
+    """Runs to animate: those of the config's list that are in the grid (a config given
+    with --configfile inherits the default's list, which must not add simulations), else
+    the grid's first channel and first disk run."""
+    in_grid = [run_name(*r) for r in grid_runs()]
+    wanted = [run_name(r["shape"], r["geometry"], r["aspect"], r["seed"]) for r in ANIMATION.get("runs", [])]
+    kept = [name for name in wanted if name in in_grid]
+    for name in sorted(set(wanted) - set(kept)):
+        print(f"config 'animation.runs': {name} is not in the grid; not animated", file=sys.stderr)
+    if kept:
+        return kept
     picked = {}
     for r in grid_runs():
         picked.setdefault(r[1], run_name(*r))
