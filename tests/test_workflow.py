@@ -69,6 +69,19 @@ def test_slurm_profile_names_only_rules_that_exist(workdir):
     assert {"channel_statistics", "disk_statistics", "packing_statistics", "local_velocity_statistics"} <= set(profile["groups"])
 
 
+def test_speed_accuracy_target_plans_its_studies_and_refuses_unknown_keys(workdir, tmp_path):
+    r = _dry(workdir, "speed_accuracy")
+    assert r.returncode == 0, r.stderr[-3000:]
+    jobs = _jobs(r.stdout)
+    assert jobs["sa_integrators"] == 2 and jobs["sa_contacts"] == 1 and jobs["sa_scaling"] == 1
+    assert jobs["sa_scene_simulate"] == 6 and jobs["sa_figures"] == 1
+    assert "simulate" not in jobs  # the study never runs the figure grid
+    bad = tmp_path / "sa.yaml"
+    bad.write_text("speed_accuracy: {scene: {widths: [10], t_ends: [5]}}\n")
+    r = _dry(workdir, "speed_accuracy", "--configfile", str(bad))  # --configfile takes several values: target first
+    assert r.returncode != 0 and "unknown key 't_ends'" in (r.stdout + r.stderr)
+
+
 def test_lint_is_clean():
     r = subprocess.run(SNAKEMAKE + ["--lint"], cwd=ROOT, capture_output=True, text=True)
     assert r.returncode == 0, r.stdout + r.stderr
