@@ -78,16 +78,21 @@ def test_scaling_study_and_scene_study_and_their_figures(integrators, tmp_path):
     assert sc["ns_per_particle_step"].dims == ("shape", "n") and np.all(sc["ns_per_particle_step"] > 0)
     sc.to_netcdf(tmp_path / "scaling.nc")
     stats = []
-    for w in (8.0, 10.0):
-        out = str(tmp_path / f"run{w:g}.nc")
-        Run(dict(shape="rod", aspect=2.0, geometry="channel", channel_width=w, channel_length=10.0, t_end=3.0, seed=2), out).run()
+    for geometry, size in (("channel", 8.0), ("channel", 10.0), ("disk", 5.0)):
+        out = str(tmp_path / f"run_{geometry}{size:g}.nc")
+        domain = dict(channel_width=size, channel_length=10.0) if geometry == "channel" else dict(disk_radius=size)
+        Run(dict(shape="rod", aspect=2.0, geometry=geometry, t_end=3.0, seed=2, **domain), out).run()
         ds = scene_statistics(out, window_ends=(2.0, 3.0), span=1.0, band=2.0)
-        assert ds["Q_yy"].dims == ("window_end",) and np.all(np.abs(ds["Q_yy"]) <= 1)
-        p = str(tmp_path / f"stats{w:g}.nc")
+        first = "Q_yy" if geometry == "channel" else "xi_global"
+        assert ds[first].dims == ("window_end",) and np.all(np.abs(ds[first]) <= 1)
+        p = str(tmp_path / f"stats_{geometry}{size:g}.nc")
         ds.to_netcdf(p)
         stats.append(p)
     agg = aggregate_scene(stats)
     assert agg["Q_yy"].dims == ("shape", "width", "window_end") and agg["width"].values.tolist() == [8.0, 10.0]
+    assert agg["v_dev"].dims == ("shape", "radius", "window_end") and agg["radius"].values.tolist() == [5.0]
+    # a window ending before the run's end leaves the later frames out
+    assert float(agg["v_dev"].sel(window_end=2.0).squeeze()) != float(agg["v_dev"].sel(window_end=3.0).squeeze())
     agg.to_netcdf(tmp_path / "scene.nc")
     cs = contact_study(n_cases=1, categories=("generic",))
     cs.to_netcdf(tmp_path / "contacts.nc")

@@ -74,7 +74,7 @@ def test_speed_accuracy_target_plans_its_studies_and_refuses_unknown_keys(workdi
     assert r.returncode == 0, r.stderr[-3000:]
     jobs = _jobs(r.stdout)
     assert jobs["sa_integrators"] == 2 and jobs["sa_contacts"] == 1 and jobs["sa_scaling"] == 1
-    assert jobs["sa_scene_simulate"] == 6 and jobs["sa_figures"] == 1
+    assert jobs["sa_scene_simulate"] == 12 and jobs["sa_figures"] == 1  # 3 widths + 3 radii, 2 shapes
     assert "simulate" not in jobs  # the study never runs the figure grid
     bad = tmp_path / "sa.yaml"
     bad.write_text("speed_accuracy: {scene: {widths: [10], t_ends: [5]}}\n")

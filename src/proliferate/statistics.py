@@ -18,8 +18,8 @@ from .shapes import ensemble_aspect
 log = logging.getLogger("proliferate")
 
 
-def _steady_frames(traj, t_min):
-    frames = [(t, f) for t, f in zip(traj.time, traj.frames) if t >= t_min - 1e-9]
+def _steady_frames(traj, t_min, t_max=np.inf):
+    frames = [(t, f) for t, f in zip(traj.time, traj.frames) if t_min - 1e-9 <= t <= t_max + 1e-9]
     if not frames:
         raise ValueError(
             f"no frame at or after steady_state_from = {t_min} (the run ends at t = {traj.time[-1]:.4g}); "
@@ -91,7 +91,7 @@ def aggregate_disk(paths):
     return aggregate_runs(paths)
 
 
-def disk_statistics(path, t_min, lag=0.2, angle_bins=18, r_edges=None, every=5):
+def disk_statistics(path, t_min, lag=0.2, angle_bins=18, r_edges=None, every=5, t_max=np.inf):
     """Disk observables of one run (paper, section on microdomains), as an xarray Dataset.
 
     ``dr_vr`` and ``v_dev`` from frames ``lag`` apart (time means over ``t >= t_min``);
@@ -99,6 +99,7 @@ def disk_statistics(path, t_min, lag=0.2, angle_bins=18, r_edges=None, every=5):
     of touching pairs (``pair_angle_density``, density per degree on [0, 90]) and the
     orientation correlation ``corr(r)`` pooled over every ``every``-th frame, with its
     damped-oscillation fit ``corr_a``, ``corr_omega``, ``corr_mu`` (and errors).
+    Frames after ``t_max`` are left out (for windowed statistics).
     """
     traj = read_trajectory(path)
     cfg = traj.config
@@ -107,10 +108,12 @@ def disk_statistics(path, t_min, lag=0.2, angle_bins=18, r_edges=None, every=5):
     R = cfg["disk_radius"]
     if r_edges is None:
         r_edges = np.arange(0.5, 0.6 * R + 1e-9, 0.5)
-    frames = _steady_frames(traj, t_min)
+    frames = _steady_frames(traj, t_min, t_max)
     xi = [A.scalar_order(f["theta"]) for _t, f in frames]
     flows = []
     for k0, k1 in A.lagged_pairs(traj, lag, t_min):
+        if traj.time[k1] > t_max + 1e-9:
+            continue
         v = A.frame_velocities(traj.frames[k0], traj.frames[k1], lag)
         flows.append(A.radial_flow(v["x0"], v["y0"], v["x1"], v["y1"], lag))
     flows = np.array(flows) if flows else np.full((1, 2), np.nan)

@@ -147,5 +147,17 @@ SA_FIGURES = ("integrators", "stiffness", "contacts", "scaling", "scene")
 
 
 def sa_scene_runs():
+    """Scene-size runs: channels of each width and disks of each radius, per shape."""
     s = SA["scene"]
-    return [f"{SA_DIR}/scene/stats/{shape}_w{fmt(w)}.nc" for shape in s["shapes"] for w in s["widths"]]
+    sizes = [("channel", w) for w in s["widths"]] + [("disk", r) for r in s["disk_radii"]]
+    return [f"{SA_DIR}/scene/stats/{shape}_{geometry}{fmt(size)}.nc" for shape in s["shapes"] for geometry, size in sizes]
+
+
+def sa_scene_config(wildcards):
+    """One scene-size run: the grid's simulation settings, the study's shape, a_d and
+    t_end, and the domain of the given size (a channel is 1.5 widths long)."""
+    size = float(wildcards.size)
+    domain = (dict(channel_width=size, channel_length=1.5 * size) if wildcards.geometry == "channel"
+              else dict(disk_radius=size))
+    return dict(SIMULATION, shape=wildcards.shape, geometry=wildcards.geometry, seed=0,
+                aspect=float(SA["scene"]["shapes"][wildcards.shape]), t_end=float(SA["scene"]["t_end"]), **domain)

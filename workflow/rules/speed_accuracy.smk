@@ -62,21 +62,21 @@ rule sa_scaling:
 
 rule sa_scene_simulate:
     output:
-        f"{SA_DIR}/scene/runs/{{shape}}_w{{width}}.nc",
+        f"{SA_DIR}/scene/runs/{{shape}}_{{geometry}}{{size}}.nc",
     input:
         src=package_sources(ENGINE_SOURCES),
         compiled="results/.kernels_compiled",
     params:
-        cfg=lambda wc: dict(SIMULATION, shape=wc.shape, geometry="channel", aspect=float(SA["scene"]["shapes"][wc.shape]),
-                            channel_width=float(wc.width), channel_length=1.5 * float(wc.width), t_end=float(SA["scene"]["t_end"]),
-                            seed=0, threads=1),
+        cfg=sa_scene_config,
     wildcard_constraints:
         shape="rod|ellipse",
+        geometry="channel|disk",
+        size=r"[0-9.]+",
     threads: 1
     log:
-        "logs/speed_accuracy/scene_{shape}_w{width}.log",
+        "logs/speed_accuracy/scene_{shape}_{geometry}{size}.log",
     benchmark:
-        "benchmarks/speed_accuracy/scene_{shape}_w{width}.tsv"
+        "benchmarks/speed_accuracy/scene_{shape}_{geometry}{size}.tsv"
     conda:
         "../envs/proliferate.yaml"
     script:
@@ -85,14 +85,18 @@ rule sa_scene_simulate:
 
 rule sa_scene_statistics:
     output:
-        f"{SA_DIR}/scene/stats/{{shape}}_w{{width}}.nc",
+        f"{SA_DIR}/scene/stats/{{shape}}_{{geometry}}{{size}}.nc",
     input:
-        traj=f"{SA_DIR}/scene/runs/{{shape}}_w{{width}}.nc",
+        traj=f"{SA_DIR}/scene/runs/{{shape}}_{{geometry}}{{size}}.nc",
         src=package_sources(ANALYSIS_SOURCES + ("speed_accuracy",)),
     params:
         study=SA["scene"],
+    wildcard_constraints:
+        shape="rod|ellipse",
+        geometry="channel|disk",
+        size=r"[0-9.]+",
     log:
-        "logs/speed_accuracy/scene_stats_{shape}_w{width}.log",
+        "logs/speed_accuracy/scene_stats_{shape}_{geometry}{size}.log",
     conda:
         "../envs/proliferate.yaml"
     script:

@@ -27,8 +27,8 @@ DEFAULTS = {
     },
     "contacts": {"cases": 40, "seed": 11},
     "scaling": {"sizes": [1000, 3000, 10000, 30000, 100000], "a_d": 4.0},
-    "scene": {"shapes": {"rod": 4.0, "ellipse": 4.0}, "widths": [10.0, 15.0, 20.0], "t_end": 14.0,
-              "window_ends": [8.0, 11.0, 14.0], "span": 3.0, "band": 3.0},
+    "scene": {"shapes": {"rod": 4.0, "ellipse": 4.0}, "widths": [10.0, 15.0, 20.0], "disk_radii": [10.0, 15.0, 20.0],
+              "t_end": 14.0, "window_ends": [8.0, 11.0, 14.0], "span": 3.0, "band": 3.0},
 }
 
 

@@ -83,22 +83,31 @@ def scaling_figure(path, stem):
 
 
 def scene_figure(path, stem):
+    """Rows: channel quantities against width and against the window's end; the same for
+    the disk against its radius."""
+    from .scene import QUANTITIES
+
     ds = xr.load_dataset(path)
-    names = ("Q_yy", "stress_anisotropy", "dvy_dy")
-    fig, axes = plt.subplots(2, len(names), figsize=(4.2 * len(names), 6.4), constrained_layout=True)
+    groups = [(g, size) for g, size in (("channel", "width"), ("disk", "radius")) if size in ds.coords]
+    fig, axes = plt.subplots(2 * len(groups), 3, figsize=(12.6, 3.2 * 2 * len(groups)), squeeze=False,
+                             constrained_layout=True)
     ends = ds["window_end"].values
-    for shape in ds["shape"].values:
-        st = SHAPE_STYLE[str(shape)]
-        for ax, name in zip(axes[0], names):
-            sub = ds.sel(shape=shape, window_end=ends[-1])
-            ax.errorbar(ds["width"], sub[name], yerr=sub[f"{name}_time_std"], marker=st["marker"], color=st["color"],
-                        label=f"{st['label']}, a_d = {float(ds['aspect'].sel(shape=shape)):g}", capsize=2)
-            ax.set(xlabel="channel width", ylabel=name, title=f"window ending at t = {ends[-1]:g}")
-        for ax, name in zip(axes[1], names):
-            for w in ds["width"].values:
-                ax.plot(ends, ds[name].sel(shape=shape, width=w), marker=st["marker"], color=st["color"],
-                        alpha=0.4 + 0.6 * w / ds["width"].values.max(), label=f"{shape}, width {w:g}")
-            ax.set(xlabel=f"window end (span {ds.attrs['span']:g})", ylabel=name)
-    axes[0, 0].legend(frameon=False, fontsize=7)
-    axes[1, 0].legend(frameon=False, fontsize=6)
+    for g, (geometry, size) in enumerate(groups):
+        top, bottom = axes[2 * g], axes[2 * g + 1]
+        sizes = ds[size].values
+        for shape in ds["shape"].values:
+            st = SHAPE_STYLE[str(shape)]
+            for ax, name in zip(top, QUANTITIES[geometry]):
+                sub = ds.sel(shape=shape, window_end=ends[-1])
+                err = sub[f"{name}_time_std"] if f"{name}_time_std" in sub else None
+                ax.errorbar(sizes, sub[name], yerr=err, marker=st["marker"], color=st["color"], capsize=2,
+                            label=f"{st['label']}, a_d = {float(ds['aspect'].sel(shape=shape)):g}")
+                ax.set(xlabel=f"{geometry} {size}", ylabel=name, title=f"{geometry}: window ending at t = {ends[-1]:g}")
+            for ax, name in zip(bottom, QUANTITIES[geometry]):
+                for v in sizes:
+                    ax.plot(ends, ds[name].sel(shape=shape, **{size: v}), marker=st["marker"], color=st["color"],
+                            alpha=0.4 + 0.6 * v / sizes.max(), label=f"{shape}, {size} {v:g}")
+                ax.set(xlabel=f"window end (span {ds.attrs['span']:g})", ylabel=name)
+        top[0].legend(frameon=False, fontsize=7)
+        bottom[0].legend(frameon=False, fontsize=6)
     return save_figure(fig, stem)

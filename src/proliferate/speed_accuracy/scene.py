@@ -1,59 +1,87 @@
-"""Scene size: how the channel figures' quantities depend on domain width and run length.
+"""Scene size: how the figures' quantities depend on domain size and run length.
 
-One channel run per (shape, width), the channel 1.5 widths long; statistics over the
-window [t_end_window - span, t_end_window] for several window ends, so one run answers
-both "how wide" and "how long". Quantities: ``Q_yy``, ``stress_anisotropy``
-(sigma_xx / sigma_yy of the centre band), ``dvy_dy``, each with its standard deviation
-over the window's frames (the error bar the defaults are judged against).
+One run per (shape, geometry, size): channels of width ``size`` (1.5 widths long) and
+disks of radius ``size``. Statistics over windows ``(end - span, end]`` for several
+window ends, so one run answers both "how large" and "how long". Quantities:
+
+- channel (Figure 2): ``Q_yy``, ``stress_anisotropy`` (sigma_xx / sigma_yy of the centre
+  band), ``dvy_dy``;
+- disk (Figure 3): ``v_dev``, ``xi_global``, ``decay_length`` = 1/(omega mu) of the
+  correlation fit (NaN where the fit is not resolved).
+
+Channel quantities carry their standard deviation over the window's frames
+(``*_time_std``), the error bar the defaults are judged against.
 """
 
 import numpy as np
 import xarray as xr
 
 from ..io import read_trajectory
-from ..statistics import channel_statistics
+from ..statistics import channel_statistics, disk_statistics
 
-QUANTITIES = ("Q_yy", "stress_anisotropy", "dvy_dy")
+QUANTITIES = {"channel": ("Q_yy", "stress_anisotropy", "dvy_dy"), "disk": ("v_dev", "xi_global", "decay_length")}
+SIZE_KEY = {"channel": "channel_width", "disk": "disk_radius"}
+
+
+def _channel_window(path, end, span, band):
+    ds = channel_statistics(path, t_min=end - span, band=band)
+    sel = ds["time"] <= end + 1e-9
+    q = ds["Q_yy_t"].where(sel, drop=True).values
+    aniso = (ds["sigma_xx_t"] / ds["sigma_yy_t"]).where(sel, drop=True).values
+    # dvy_dy: time mean over every frame pair after the window's start
+    return ({"Q_yy": q.mean(), "stress_anisotropy": aniso.mean(), "dvy_dy": float(ds["dvy_dy_mean"])},
+            {"Q_yy": q.std(), "stress_anisotropy": aniso.std(), "dvy_dy": np.nan})
+
+
+def _disk_window(path, end, span):
+    ds = disk_statistics(path, t_min=end - span, t_max=end)
+    resolved = bool(ds["corr_resolved"]) if "corr_resolved" in ds else True
+    decay = 1.0 / float(ds["corr_omega"] * ds["corr_mu"]) if resolved else np.nan
+    means = {"v_dev": float(ds["v_dev"]), "xi_global": float(ds["xi_global"]), "decay_length": decay}
+    return means, {k: np.nan for k in means}
 
 
 def scene_statistics(path, window_ends, span, band):
-    """Dataset over ``window_end`` for one run: mean and time std of each quantity."""
+    """Dataset over ``window_end`` for one run: mean (and, in the channel, time std)
+    of each quantity of its geometry."""
     traj = read_trajectory(path)
     cfg = traj.config
-    means = {q: [] for q in QUANTITIES}
-    stds = {q: [] for q in QUANTITIES}
+    geometry = cfg["geometry"]
+    names = QUANTITIES[geometry]
+    means = {q: [] for q in names}
+    stds = {q: [] for q in names}
     for end in window_ends:
-        ds = channel_statistics(path, t_min=end - span, band=band)
-        sel = ds["time"] <= end + 1e-9
-        q = ds["Q_yy_t"].where(sel, drop=True).values
-        aniso = (ds["sigma_xx_t"] / ds["sigma_yy_t"]).where(sel, drop=True).values
-        means["Q_yy"].append(q.mean())
-        stds["Q_yy"].append(q.std())
-        means["stress_anisotropy"].append(aniso.mean())
-        stds["stress_anisotropy"].append(aniso.std())
-        means["dvy_dy"].append(float(ds["dvy_dy_mean"]))  # whole window after t_min
-        stds["dvy_dy"].append(np.nan)
-    out = xr.Dataset({**{q: ("window_end", np.array(means[q])) for q in QUANTITIES},
-                      **{f"{q}_time_std": ("window_end", np.array(stds[q])) for q in QUANTITIES}},
+        m, sd = _channel_window(path, end, span, band) if geometry == "channel" else _disk_window(path, end, span)
+        for q in names:
+            means[q].append(m[q])
+            stds[q].append(sd[q])
+    out = xr.Dataset({**{q: ("window_end", np.array(means[q])) for q in names},
+                      **{f"{q}_time_std": ("window_end", np.array(stds[q])) for q in names}},
                      coords={"window_end": ("window_end", np.asarray(window_ends, dtype=float))})
-    out.attrs.update(shape=cfg["shape"], aspect=float(cfg["aspect"]), channel_width=float(cfg["channel_width"]),
-                     span=float(span), band=float(band))
+    out.attrs.update(shape=cfg["shape"], aspect=float(cfg["aspect"]), geometry=geometry,
+                     size=float(cfg[SIZE_KEY[geometry]]), span=float(span), band=float(band))
     return out
 
 
 def aggregate_scene(paths):
-    """Stack per-run scene statistics over (shape, width)."""
+    """Stack per-run scene statistics: channel quantities over (shape, width,
+    window_end), disk quantities over (shape, radius, window_end)."""
     rows = [xr.load_dataset(p) for p in paths]
     shapes = sorted({r.attrs["shape"] for r in rows})
-    widths = sorted({float(r.attrs["channel_width"]) for r in rows})
     ends = rows[0]["window_end"].values
-    data = {}
-    for name in rows[0].data_vars:
-        arr = np.full((len(shapes), len(widths), len(ends)), np.nan)
-        for r in rows:
-            arr[shapes.index(r.attrs["shape"]), widths.index(float(r.attrs["channel_width"]))] = r[name].values
-        data[name] = (("shape", "width", "window_end"), arr)
-    ds = xr.Dataset(data, coords={"shape": shapes, "width": widths, "window_end": ends})
+    data, coords = {}, {"shape": shapes, "window_end": ends}
+    for geometry, size_dim in (("channel", "width"), ("disk", "radius")):
+        mine = [r for r in rows if r.attrs["geometry"] == geometry]
+        if not mine:
+            continue
+        sizes = sorted({float(r.attrs["size"]) for r in mine})
+        coords[size_dim] = sizes
+        for name in mine[0].data_vars:
+            arr = np.full((len(shapes), len(sizes), len(ends)), np.nan)
+            for r in mine:
+                arr[shapes.index(r.attrs["shape"]), sizes.index(float(r.attrs["size"]))] = r[name].values
+            data[name] = (("shape", size_dim, "window_end"), arr)
+    ds = xr.Dataset(data, coords=coords)
     ds["aspect"] = ("shape", [float(next(r.attrs["aspect"] for r in rows if r.attrs["shape"] == s)) for s in shapes])
     ds.attrs.update(span=rows[0].attrs["span"], band=rows[0].attrs["band"])
     return ds
