@@ -58,6 +58,16 @@ class Trajectory:
     def complete(self):
         return self.attrs.get("complete") == "true"
 
+    @property
+    def scene(self):
+        """What drawing a frame needs besides the particles: shape, a_d, seed, geometry,
+        particle width and corner radius, and the domain's size."""
+        cfg = self.config
+        return {"shape": cfg["shape"], "a_d": float(cfg["aspect"]), "seed": int(cfg["seed"]),
+                "geometry": cfg["geometry"], "width": float(self.attrs["width"]),
+                "corner_radius": float(self.attrs["corner_radius"]),
+                **{k: float(cfg[k]) for k in ("channel_width", "channel_length", "disk_radius")}}
+
     def __len__(self):
         return len(self.frames)
 

@@ -200,22 +200,15 @@ def aggregate_snapshots(paths):
     per run the shape, a_d, geometry and domain size, so a figure needs nothing else.
     """
     counts, cols = [], {k: [] for k in ("x", "y", "theta", "length")}
-    meta = {k: [] for k in ("shape", "a_d", "seed", "geometry", "width", "corner_radius", "channel_width", "channel_length", "disk_radius")}
+    meta = {}
     for p in paths:
         traj = read_trajectory(p)
-        cfg = traj.config
         f = traj.frames[-1]
         counts.append(len(f["x"]))
         for k in cols:
             cols[k].append(np.asarray(f[k], dtype=np.float64))
-        meta["shape"].append(cfg["shape"])
-        meta["a_d"].append(float(cfg["aspect"]))
-        meta["seed"].append(int(cfg["seed"]))
-        meta["geometry"].append(cfg["geometry"])
-        meta["width"].append(float(traj.attrs["width"]))
-        meta["corner_radius"].append(float(traj.attrs["corner_radius"]))
-        for k in ("channel_width", "channel_length", "disk_radius"):
-            meta[k].append(float(cfg[k]))
+        for k, v in traj.scene.items():
+            meta.setdefault(k, []).append(v)
     ds = xr.Dataset({k: ("obs", np.concatenate(v)) for k, v in cols.items()})
     ds["count"] = ("run", np.array(counts), {"sample_dimension": "obs", "long_name": "particles of each run's last frame"})
     for k, v in meta.items():

@@ -4,7 +4,7 @@ import sys
 
 from snakemake.utils import validate as validate_schema
 
-from proliferate.config import ConfigError, validate as validate_simulation
+from proliferate.config import RUNTIME_KEYS, ConfigError, validate as validate_simulation
 from proliferate.speed_accuracy import settings as speed_accuracy_settings
 
 validate_schema(config, "../schemas/config.schema.yaml")
@@ -111,15 +111,18 @@ def all_figures():
     return figs
 
 
+def simulation_params(**overrides):
+    """Every simulation parameter of one run (the config's, then ``overrides``), as
+    sorted plain builtins: a params: entry, so that changing any of them re-runs exactly
+    the runs it affects. Runtime keys are left out: never a reason to re-run."""
+    cfg = dict(SIMULATION, **overrides)
+    return {k: cfg[k] for k in sorted(cfg) if k not in RUNTIME_KEYS}
+
+
 def run_config(wildcards):
-    """Every simulation parameter of one run, as sorted plain builtins (a params: entry,
-    so that changing any of them re-runs exactly the runs it affects)."""
-    cfg = dict(SIMULATION)
-    cfg.update(shape=wildcards.shape, geometry=wildcards.geometry,
-               aspect=float(wildcards.aspect), seed=int(wildcards.seed))
-    for key in ("checkpoint_interval", "progress_interval", "threads"):
-        cfg.pop(key, None)  # runtime only: never a reason to re-run
-    return {k: cfg[k] for k in sorted(cfg)}
+    """One run of the grid."""
+    return simulation_params(shape=wildcards.shape, geometry=wildcards.geometry,
+                             aspect=float(wildcards.aspect), seed=int(wildcards.seed))
 
 
 # Which parts of the package each stage runs (a module, or a subpackage folder).
@@ -159,5 +162,6 @@ def sa_scene_config(wildcards):
     size = float(wildcards.size)
     domain = (dict(channel_width=size, channel_length=1.5 * size) if wildcards.geometry == "channel"
               else dict(disk_radius=size))
-    return dict(SIMULATION, shape=wildcards.shape, geometry=wildcards.geometry, seed=0,
-                aspect=float(SA["scene"]["shapes"][wildcards.shape]), t_end=float(SA["scene"]["t_end"]), **domain)
+    return simulation_params(shape=wildcards.shape, geometry=wildcards.geometry, seed=0,
+                             aspect=float(SA["scene"]["shapes"][wildcards.shape]), t_end=float(SA["scene"]["t_end"]),
+                             **domain)

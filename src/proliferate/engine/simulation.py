@@ -122,6 +122,13 @@ class State:
     def live(self, field):
         return getattr(self, field)[: self.n]
 
+    def copy(self):
+        out = State(self.n, self.x.shape[0])
+        for f in self.FIELDS:
+            getattr(out, f)[:] = getattr(self, f)
+        out.next_id, out.t = self.next_id, self.t
+        return out
+
 
 def initial_state(cfg):
     """``n_initial`` randomly oriented particles near the centre, bounding circles apart."""
@@ -330,21 +337,10 @@ class Run:
         sim0, steps0 = st.t, self.counters[D.C_STEPS]
         work0 = 0.0
         while k < self.n_frames - 1:
-            t_target = (k + 1) * interval
-            while True:
-                n_before, steps_before = st.n, self.counters[D.C_STEPS]
-                status, n, next_id, t, ii, jj, val = D.advance(
-                    st.n, st.x, st.y, st.theta, st.g, st.gamma, st.ids, st.next_id, st.t,
-                    t_target, self.ip, self.fp, self.counters,
-                )
-                st.n, st.next_id, st.t = n, next_id, t
-                work0 += 0.5 * (n_before + n) * (self.counters[D.C_STEPS] - steps_before)
-                if status == D.NEED_CAPACITY:
-                    st.grow(4 * st.n + 64)
-                    continue
-                break
+            status, ii, jj, val, work = self.advance_state(st, (k + 1) * interval)
+            work0 += work
             if status != D.OK:
-                msg = self._error_message(status, st, ii, jj, val)
+                msg = self.error_message(status, st, ii, jj, val)
                 log.error(msg)
                 self._assemble(complete=False, error=msg)
                 raise SimulationError(msg)
@@ -360,6 +356,22 @@ class Run:
         self._assemble(complete=True)
         return self.out
 
+    def advance_state(self, st, t_target):
+        """Advance ``st`` in place to ``t_target`` (growing its capacity as needed) or
+        until the engine stops; returns ``(status, i, j, value, particle_steps)``."""
+        work = 0.0
+        while True:
+            n_before, steps_before = st.n, self.counters[D.C_STEPS]
+            status, n, next_id, t, i, j, val = D.advance(
+                st.n, st.x, st.y, st.theta, st.g, st.gamma, st.ids, st.next_id, st.t,
+                t_target, self.ip, self.fp, self.counters,
+            )
+            st.n, st.next_id, st.t = n, next_id, t
+            work += 0.5 * (n_before + n) * (self.counters[D.C_STEPS] - steps_before)
+            if status != D.NEED_CAPACITY:
+                return status, i, j, val, work
+            st.grow(4 * st.n + 64)
+
     def _progress(self, st, k, wall, sim, steps, work):
         rate = sim / wall if wall > 0 else 0.0
         left = (self.cfg["t_end"] - st.t) / rate if rate > 0 else float("nan")
@@ -370,7 +382,8 @@ class Run:
             work / max(wall, 1e-9), _hms(left),
         )
 
-    def _error_message(self, status, st, i, j, val):
+    def error_message(self, status, st, i, j, val):
+        """What stopped the engine, where, and the config key to change."""
         where = f"at t = {st.t:.6g} (step {int(self.counters[D.C_STEPS])})"
         pid = lambda k: int(st.ids[k]) if 0 <= k < st.n else -1
         if status == D.ERR_NONFINITE:

@@ -22,15 +22,11 @@ def animate_run(path, out, every=1, fps=12, dpi=80):
     if every < 1:
         raise ValueError(f"every must be >= 1, got {every}")
     traj = read_trajectory(path)
-    cfg = traj.config
-    meta = {"shape": cfg["shape"], "a_d": float(cfg["aspect"]), "geometry": cfg["geometry"],
-            "width": float(traj.attrs["width"]), "corner_radius": float(traj.attrs["corner_radius"]),
-            "channel_width": float(cfg["channel_width"]), "channel_length": float(cfg["channel_length"]),
-            "disk_radius": float(cfg["disk_radius"])}
+    meta = traj.scene
     picked = list(range(0, len(traj.frames), every))
     if picked[-1] != len(traj.frames) - 1:
         picked.append(len(traj.frames) - 1)  # always end on the last frame
-    tall = cfg["geometry"] == "channel"
+    tall = meta["geometry"] == "channel"
     fig = plt.figure(figsize=(3.6, 5.0) if tall else (5.0, 4.4))
     ax = fig.add_axes([0.02, 0.02, 0.76, 0.9])
     colour_wheel(fig, [0.8, 0.42, 0.18, 0.16])

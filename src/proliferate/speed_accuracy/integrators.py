@@ -19,7 +19,7 @@ import xarray as xr
 from .. import analysis as A
 from ..config import validate
 from ..engine import dynamics as D
-from ..engine.simulation import Run, State, initial_state
+from ..engine.simulation import Run, initial_state
 from ..shapes import particle_length
 
 OBSERVABLES = ("Q_yy", "stress_anisotropy", "packing_fraction", "max_overlap")
@@ -29,24 +29,9 @@ log = logging.getLogger("proliferate")
 def _advance_to(run, st, t_target):
     """Advance ``st`` in place to ``t_target``; returns (status, message, steps)."""
     steps0 = int(run.counters[D.C_STEPS])
-    while True:
-        status, n, next_id, t, i, j, val = D.advance(
-            st.n, st.x, st.y, st.theta, st.g, st.gamma, st.ids, st.next_id, st.t, t_target,
-            run.ip, run.fp, run.counters)
-        st.n, st.next_id, st.t = n, next_id, t
-        if status == D.NEED_CAPACITY:
-            st.grow(4 * st.n + 64)
-            continue
-        msg = "" if status == D.OK else run._error_message(status, st, i, j, val)
-        return status, msg, int(run.counters[D.C_STEPS]) - steps0
-
-
-def copy_state(st):
-    out = State(st.n, st.x.shape[0])
-    for name in ("x", "y", "theta", "g", "gamma", "ids"):
-        getattr(out, name)[:] = getattr(st, name)
-    out.n, out.next_id, out.t = st.n, st.next_id, st.t
-    return out
+    status, i, j, val, _work = run.advance_state(st, t_target)
+    msg = "" if status == D.OK else run.error_message(status, st, i, j, val)
+    return status, msg, int(run.counters[D.C_STEPS]) - steps0
 
 
 def colony_state(cfg, t_start):
@@ -66,10 +51,9 @@ def evolve(cfg, st0, duration):
     engine stopped the run. A short warm-up run first keeps compilation out of the time.
     """
     run = Run(validate(cfg), os.devnull)
-    warm = copy_state(st0)
-    _advance_to(run, warm, st0.t + min(duration, 2 * run.cfg["dt_fixed"], 1e-3))
+    _advance_to(run, st0.copy(), st0.t + min(duration, 2 * run.cfg["dt_fixed"], 1e-3))
     run.counters[:] = 0
-    st = copy_state(st0)
+    st = st0.copy()
     t0 = time.perf_counter()
     status, msg, steps = _advance_to(run, st, st0.t + duration)
     return st, time.perf_counter() - t0, steps, msg
@@ -98,6 +82,14 @@ def method_label(m):
     return f"{m['integrator']} {m['step_control']} {step}"
 
 
+def _measure(cfg, st0, duration, band):
+    """Evolve ``st0`` with ``cfg``: (seconds and steps per unit time, observables, message);
+    observables are NaN when the engine stopped the run."""
+    st, sec, steps, msg = evolve(cfg, st0, duration)
+    obs = {k: np.nan for k in OBSERVABLES} if msg else observables(cfg, st, band)
+    return sec / duration, steps / duration, obs, msg
+
+
 def integrator_study(scene, methods, reference, t_start, duration, band, stiffness_factors=()):
     """Dataset over ``method`` (and, for the stiffness scan, ``stiffness_factor``).
 
@@ -107,30 +99,29 @@ def integrator_study(scene, methods, reference, t_start, duration, band, stiffne
     scene's own (default) stepping and compared with factor 1.
     """
     base = validate(scene)
-    st0 = colony_state(dict(base, **reference), t_start)
+    ref_cfg = dict(base, **reference)
+    ref_label = method_label(validate(ref_cfg))
+    st0 = colony_state(ref_cfg, t_start)
     log.info("%s colony at t = %g: %d particles", base["shape"], t_start, st0.n)
-    ref_state, ref_sec, ref_steps, msg = evolve(dict(base, **reference), st0, duration)
+    ref_rate, _steps, ref, msg = _measure(ref_cfg, st0, duration, band)
     if msg:
         raise RuntimeError(f"the reference run failed: {msg}")
-    ref = observables(base, ref_state, band)
-    log.info("reference %s: %.1f s", method_label(validate(dict(base, **reference))), ref_sec)
-    rows = []
-    for k, m in enumerate(methods):
+    log.info("reference %s: %.2f s per lifetime", ref_label, ref_rate)
+    names, rows = [], []
+    for number, m in enumerate(methods, 1):
         cfg = dict(base, **m)
-        st, sec, steps, msg = evolve(cfg, st0, duration)
-        obs = observables(cfg, st, band) if not msg else {k: np.nan for k in OBSERVABLES}
-        rows.append((method_label(validate(cfg)), sec / duration, steps / duration, obs, msg))
-        log.info("method %d/%d %s: %.2f s, %d steps%s", k + 1, len(methods), rows[-1][0], sec, steps,
-                 f", stopped: {msg[:80]}" if msg else "")
-    names = [r[0] for r in rows]
+        names.append(method_label(validate(cfg)))
+        rows.append(_measure(cfg, st0, duration, band))
+        log.info("method %d/%d %s: %.2f s per lifetime%s", number, len(methods), names[-1], rows[-1][0],
+                 f", stopped: {rows[-1][3][:80]}" if rows[-1][3] else "")
     data = {
-        "seconds_per_lifetime": ("method", [r[1] for r in rows], {"units": "s", "long_name": "wall time per unit simulated time"}),
-        "steps_per_lifetime": ("method", [r[2] for r in rows], {"units": "1"}),
-        "failed": ("method", [bool(r[4]) for r in rows]),
-        "message": ("method", [r[4] for r in rows]),
+        "seconds_per_lifetime": ("method", [r[0] for r in rows], {"units": "s", "long_name": "wall time per unit simulated time"}),
+        "steps_per_lifetime": ("method", [r[1] for r in rows], {"units": "1"}),
+        "failed": ("method", [bool(r[3]) for r in rows]),
+        "message": ("method", [r[3] for r in rows]),
     }
     for k in OBSERVABLES:
-        vals = np.array([r[3][k] for r in rows])
+        vals = np.array([r[2][k] for r in rows])
         data[k] = ("method", vals, {"units": "1"})
         data[f"{k}_error"] = ("method", np.abs(vals - ref[k]), {"units": "1", "long_name": f"|{k} - reference|"})
         data[f"{k}_reference"] = ((), ref[k])
@@ -138,8 +129,8 @@ def integrator_study(scene, methods, reference, t_start, duration, band, stiffne
                                   "integrator": ("method", [m["integrator"] for m in methods]),
                                   "step_control": ("method", [m["step_control"] for m in methods])})
     ds.attrs.update(shape=base["shape"], aspect=float(base["aspect"]), n_particles=int(st0.n), t_start=float(t_start),
-                    duration=float(duration), band=float(band), reference=method_label(validate(dict(base, **reference))),
-                    reference_seconds_per_lifetime=ref_sec / duration)
+                    duration=float(duration), band=float(band), reference=ref_label,
+                    reference_seconds_per_lifetime=ref_rate)
     if stiffness_factors:
         ds = ds.merge(_stiffness_scan(base, st0, duration, band, stiffness_factors))
     return ds
@@ -147,12 +138,7 @@ def integrator_study(scene, methods, reference, t_start, duration, band, stiffne
 
 def _stiffness_scan(base, st0, duration, band, factors):
     key = "rod_stiffness" if base["shape"] == "rod" else "ellipse_stiffness"
-    rows = []
-    for f in factors:
-        cfg = dict(base, **{key: base[key] * f})
-        st, sec, steps, msg = evolve(cfg, st0, duration)
-        obs = observables(cfg, st, band) if not msg else {k: np.nan for k in OBSERVABLES}
-        rows.append((sec / duration, steps / duration, obs, msg))
+    rows = [_measure(dict(base, **{key: base[key] * f}), st0, duration, band) for f in factors]
     data = {"stiffness_seconds_per_lifetime": ("stiffness_factor", [r[0] for r in rows], {"units": "s"}),
             "stiffness_steps_per_lifetime": ("stiffness_factor", [r[1] for r in rows], {"units": "1"}),
             "stiffness_message": ("stiffness_factor", [r[3] for r in rows])}
