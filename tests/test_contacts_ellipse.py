@@ -158,3 +158,24 @@ def test_disjoint_gives_nothing():
 def test_bad_input_is_rejected():
     with pytest.raises(ValueError, match="semi-axes"):
         ellipse_intersections((0, 0, -1, 1, 0), (0, 0, 1, 1, 0))
+
+
+def test_a_small_ellipse_poking_out_of_a_large_one_is_found_in_either_order():
+    """Chords of 1e-7 .. 1e-5 of the large size whose count of 2 float64 determines (it
+    survives a one-ulp change of any input): the kernel finds both points whichever
+    ellipse comes first.  Before the fix (always the first ellipse's frame, dips shallower
+    than the coefficients' rounding bound taken for tangency) 30 of 55 such cases in the
+    1e-7 decade were missed (tests/report_poking_out.py)."""
+    from proliferate.contacts.reference import poking_chord, stable_count
+
+    checked = 0
+    for e1, e2 in generate_cases("poking_out", 60, seed=21):
+        ref = as_float(reference_points(e1, e2))
+        if len(ref) != 2 or poking_chord(ref, e1, e2) < 1e-7 or not stable_count(e1, e2, 2):
+            continue
+        checked += 1
+        for p, q in ((e1, e2), (e2, e1)):
+            assert len(ellipse_intersections(p, q)) == 2, (p, q)
+            kind = ellipse_force(p, q, 1.0)[5]
+            assert kind == "crossing", (p, q)
+    assert checked >= 20

@@ -14,6 +14,7 @@ CATEGORIES = (
     "circles",
     "circles_same_x",  # two intersection points sharing an x coordinate
     "contained",
+    "poking_out",  # a small ellipse inside a large one, out through a chord 1e-8 .. 1e-5
     "crossing4",  # aspect ratios to 1:10, four points
     "far_from_origin",  # centres 1e2 .. 1e5 away
     "daughters_touching",  # the two halves of a divided particle, exactly touching
@@ -53,6 +54,35 @@ def _tangent_pair(rng, offset):
     q = _point_with_normal(a2, b2, t2, -n)
     c2 = p - q + offset * n
     return (0.0, 0.0, a1, b1, t1), (c2[0], c2[1], a2, b2, t2)
+
+
+def _curvature(a, b, s):
+    """Curvature of the ellipse (a cos s, b sin s) at parameter s."""
+    return a * b / (a * a * np.sin(s) ** 2 + b * b * np.cos(s) ** 2) ** 1.5
+
+
+def _poking_pair(rng):
+    """A small ellipse internally tangent to a large one, then moved out along the
+    normal so that the outlines cross over a chord of 1e-8 .. 1e-5 of the large size
+    (sagitta from the two curvatures); the small one comes first in the pair."""
+    while True:
+        a2, b2, t2 = _random_ellipse(rng)
+        big = max(a2, b2)
+        a1, b1, t1 = _random_ellipse(rng)
+        scale = 10.0 ** rng.uniform(-1.3, -0.3) * big / max(a1, b1)
+        a1, b1 = a1 * scale, b1 * scale
+        s = rng.uniform(0, 2 * np.pi)
+        p = _rot(t2) @ np.array([a2 * np.cos(s), b2 * np.sin(s)])
+        nl = np.array([np.cos(s) / a2, np.sin(s) / b2])
+        n = _rot(t2) @ (nl / np.linalg.norm(nl))
+        q = _point_with_normal(a1, b1, t1, n)
+        ql = _rot(-t1) @ q
+        k1 = _curvature(a1, b1, np.arctan2(ql[1] / b1, ql[0] / a1))
+        k2 = _curvature(a2, b2, s)
+        if k1 > 1.5 * k2:  # curved clearly more strongly: a clean two-point crossing
+            chord = 10.0 ** rng.uniform(-8, -5) * big
+            c1 = p - q + (0.5 * chord) ** 2 * (k1 - k2) / 2 * n
+            return (c1[0], c1[1], a1, b1, t1), (0.0, 0.0, a2, b2, t2)
 
 
 def generate_cases(category, n, seed=0):
@@ -95,6 +125,10 @@ def generate_cases(category, n, seed=0):
             e1 = (0.0, 0.0, a, b, t)
             off = rng.uniform(-1, 1, 2) * (1 - f) * min(a, b) * 0.5
             e2 = (off[0], off[1], f * min(a, b), f * min(a, b) * rng.uniform(0.3, 1.0), rng.uniform(0, 2 * np.pi))
+            if k % 2:
+                e1, e2 = e2, e1
+        elif category == "poking_out":
+            e1, e2 = _poking_pair(rng)
             if k % 2:
                 e1, e2 = e2, e1
         elif category == "crossing4":

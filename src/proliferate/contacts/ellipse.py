@@ -151,6 +151,10 @@ def chord_midangle(ta, tb, A, B, C, D, E):
         return 0.5 * (ta + tb), 0.5 * span
     te = _newton(EXTREMUM, ta, tb, dfa, dfb, A, B, C, D, E)
     fe, _d, _d2 = _f(te, A, B, C, D, E)
+    if not (fe < 0.0):
+        # a dip decided by refined_f that the coefficients round to the wrong side: its
+        # ends are already placed symmetrically about the extremum
+        return 0.5 * (ta + tb), 0.5 * span
     target = -fe
     lo = ta - te - 0.5 * span
     hi = tb - te + 0.5 * span
@@ -160,6 +164,96 @@ def chord_midangle(ta, tb, A, B, C, D, E):
     um = _newton(OFFSET, lo, 0.0, glo - target, -target, A, B, C, D, E, te, target)
     up = _newton(OFFSET, 0.0, hi, -target, ghi - target, A, B, C, D, E, te, target)
     return te + 0.5 * (um + up), 0.5 * (up - um)
+
+
+@jit(inline="always")
+def _two_sum(a, b):
+    s = a + b
+    bb = s - a
+    return s, (a - (s - bb)) + (b - bb)
+
+
+@jit(inline="always")
+def _split(a):
+    t = 134217729.0 * a  # 2^27 + 1 (Dekker)
+    hi = t - (t - a)
+    return hi, a - hi
+
+
+@jit(inline="always")
+def _two_prod(a, b):
+    p = a * b
+    ah, al = _split(a)
+    bh, bl = _split(b)
+    return p, ((ah * bh - p) + ah * bl + al * bh) + al * bl
+
+
+@jit(inline="always")
+def _dd_add(ah, al, bh, bl):
+    s, e = _two_sum(ah, bh)
+    e += al + bl
+    return _two_sum(s, e)
+
+
+@jit(inline="always")
+def _dd_mul(ah, al, bh, bl):
+    p, e = _two_prod(ah, bh)
+    e += ah * bl + al * bh
+    return _two_sum(p, e)
+
+
+@jit(inline="always")
+def _dd_mul_d(ah, al, b):
+    p, e = _two_prod(ah, b)
+    e += al * b
+    return _two_sum(p, e)
+
+
+@jit()
+def refined_f(t, pose):
+    """Sign-exact evaluation of f at one angle, for dips that the coefficients' rounding
+    cannot decide: ``g = a2^2 b2^2 f`` straight from the inputs in double-double
+    arithmetic (no cancelling coefficients).  Returns ``(f, error bound of f)``; the bound
+    is the move of g when the point (cos t, sin t) is off the unit circle by its rounding.
+
+    ``pose = (x1, y1, c1, s1, a1, b1, x2, y2, c2, s2, a2, b2)``.
+    """
+    x1, y1, c1, s1, a1, b1, x2, y2, c2, s2, a2, b2 = pose
+    ct = np.cos(t)
+    st = np.sin(t)
+    exh, exl = _two_prod(a1, ct)
+    eyh, eyl = _two_prod(b1, st)
+    # P - X2 = (X1 - X2) + R1 (ex, ey)
+    wxh, wxl = _two_sum(x1, -x2)
+    wyh, wyl = _two_sum(y1, -y2)
+    ah, al = _dd_mul_d(exh, exl, c1)
+    bh, bl = _dd_mul_d(eyh, eyl, -s1)
+    dxh, dxl = _dd_add(wxh, wxl, ah, al)
+    dxh, dxl = _dd_add(dxh, dxl, bh, bl)
+    ah, al = _dd_mul_d(exh, exl, s1)
+    bh, bl = _dd_mul_d(eyh, eyl, c1)
+    dyh, dyl = _dd_add(wyh, wyl, ah, al)
+    dyh, dyl = _dd_add(dyh, dyl, bh, bl)
+    # components along and across ellipse 2's axis
+    ah, al = _dd_mul_d(dxh, dxl, c2)
+    bh, bl = _dd_mul_d(dyh, dyl, s2)
+    duh, dul = _dd_add(ah, al, bh, bl)
+    ah, al = _dd_mul_d(dxh, dxl, -s2)
+    bh, bl = _dd_mul_d(dyh, dyl, c2)
+    dvh, dvl = _dd_add(ah, al, bh, bl)
+    a2h, a2l = _two_prod(a2, a2)
+    b2h, b2l = _two_prod(b2, b2)
+    uh, ul = _dd_mul(duh, dul, duh, dul)
+    uh, ul = _dd_mul(uh, ul, b2h, b2l)
+    vh, vl = _dd_mul(dvh, dvl, dvh, dvl)
+    vh, vl = _dd_mul(vh, vl, a2h, a2l)
+    ph, pl = _dd_mul(a2h, a2l, b2h, b2l)
+    gh, gl = _dd_add(uh, ul, vh, vl)
+    gh, gl = _dd_add(gh, gl, -ph, -pl)
+    g = gh + gl
+    grad = 2.0 * np.sqrt((duh * b2 * b2) ** 2 + (dvh * a2 * a2) ** 2)
+    err = 4.0 * _EPS * max(a1, b1) * grad + 64.0 * _EPS * _EPS * (ph + uh + vh)
+    return g / ph, err / ph
 
 
 @jit()
@@ -191,10 +285,12 @@ def circle_frame_coefficients(x1, y1, c1, s1, a1, b1, x2, y2, c2, s2, a2, b2):
 
 
 @jit()
-def circle_frame_roots(A, B, C, D, E, err, roots, entering):
+def circle_frame_roots(A, B, C, D, E, err, roots, entering, pose):
     """Roots of f on [0, 2pi), sorted, into ``roots``; ``entering[k]`` is True where the
     outline of ellipse 1 enters ellipse 2 (f turns negative).  Returns the count (0, 2, 4)
-    and whether f was negative at every sample (ellipse 1 possibly inside 2)."""
+    and whether f was negative at every sample (ellipse 1 possibly inside 2).  A dip
+    whose depth is within the rounding of the coefficients is decided by
+    :func:`refined_f` at its extremum (``pose``: the pair's inputs)."""
     n = 0
     # bound on |f''|: deviation from the chord over one interval is at most M h^2 / 8
     bow = (abs(C) + abs(D) + 4.0 * abs(A) + 4.0 * abs(B)) * _H * _H / 8.0
@@ -238,7 +334,20 @@ def circle_frame_roots(A, B, C, D, E, err, roots, entering):
         if min(sg * fa, sg * f1) > bow:
             continue
         te = _newton(EXTREMUM, t0, t1, dfa, df1, A, B, C, D, E)
-        fe, _d, _d2 = _f(te, A, B, C, D, E)
+        fe, _d, d2fe = _f(te, A, B, C, D, E)
+        if not (sg * fe < -err) and abs(fe) <= err:
+            # too shallow for the coefficients: decide from the inputs; the chord is then
+            # far below the angular span at which the parabola around te is exact
+            fr, fr_err = refined_f(te, pose)
+            if sg * fr < -fr_err and sg * d2fe > 0.0:
+                if n < 5:
+                    u = np.sqrt(2.0 * (-sg * fr) / (sg * d2fe))
+                    roots[n] = te - u
+                    entering[n] = not in0
+                    roots[n + 1] = te + u
+                    entering[n + 1] = in0
+                n += 2
+            continue
         if sg * fe < -err:
             if n < 5:
                 roots[n] = _newton(ROOT, t0, te, fa, fe, A, B, C, D, E)
@@ -284,7 +393,8 @@ def ellipse_pair_geometry(x1, y1, c1, s1, a1, b1, x2, y2, c2, s2, a2, b2, roots,
     A, B, C, D, E, err, qx, qy = circle_frame_coefficients(
         x1, y1, c1, s1, a1, b1, x2, y2, c2, s2, a2, b2
     )
-    n, all_neg = circle_frame_roots(A, B, C, D, E, err, roots, entering)
+    n, all_neg = circle_frame_roots(A, B, C, D, E, err, roots, entering,
+                                    (x1, y1, c1, s1, a1, b1, x2, y2, c2, s2, a2, b2))
     kind = DISJOINT
     if n > 0:
         kind = CROSSING
@@ -298,6 +408,25 @@ def ellipse_pair_geometry(x1, y1, c1, s1, a1, b1, x2, y2, c2, s2, a2, b2, roots,
 
 
 @jit(inline="always")
+def solve_in_first_frame(a1, b1, a2, b2):
+    """Whether a pair is solved in the circle frame of ellipse 1: the smaller (by area)
+    of the two, ties to the first.  In the frame of the larger one a small ellipse is a
+    conic with large coefficients that cancel to a tiny f near the outline, so a chord
+    of ~1e-7 of the size drowns in the rounding of f; in its own frame it does not."""
+    return a1 * b1 <= a2 * b2
+
+
+@jit(inline="always")
+def swapped_kind(kind):
+    """The kind of the pair (2, 1) given that of (1, 2)."""
+    if kind == CONTAINED_1_IN_2:
+        return CONTAINED_2_IN_1
+    if kind == CONTAINED_2_IN_1:
+        return CONTAINED_1_IN_2
+    return kind
+
+
+@jit(inline="always")
 def circle_to_world_offset(c1, s1, a1, b1, u, v):
     """Vector (u, v) of ellipse 1's circle frame, mapped to the world (no translation)."""
     return rotate(c1, s1, a1 * u, b1 * v)
@@ -305,6 +434,24 @@ def circle_to_world_offset(c1, s1, a1, b1, u, v):
 
 @jit()
 def _intersections_kernel(x1, y1, t1, a1, b1, x2, y2, t2, a2, b2):
+    """World points, solved in the smaller ellipse's frame, ordered counter-clockwise
+    along ellipse 1 from its angle 0."""
+    if solve_in_first_frame(a1, b1, a2, b2):
+        return _points_on_first(x1, y1, t1, a1, b1, x2, y2, t2, a2, b2)
+    pts = _points_on_first(x2, y2, t2, a2, b2, x1, y1, t1, a1, b1)
+    c1 = np.cos(t1)
+    s1 = np.sin(t1)
+    ang = np.empty(pts.shape[0])
+    for k in range(pts.shape[0]):
+        dx = pts[k, 0] - x1
+        dy = pts[k, 1] - y1
+        ang[k] = np.arctan2((-s1 * dx + c1 * dy) / b1, (c1 * dx + s1 * dy) / a1) % (2.0 * np.pi)
+    return pts[np.argsort(ang)]
+
+
+@jit()
+def _points_on_first(x1, y1, t1, a1, b1, x2, y2, t2, a2, b2):
+    """World points, solved in ellipse 1's circle frame, in its angle order."""
     roots = np.empty(6)
     entering = np.empty(6, dtype=np.bool_)
     c1 = np.cos(t1)

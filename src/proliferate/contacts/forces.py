@@ -38,6 +38,8 @@ from .ellipse import (
     chord_midangle,
     circle_to_world_offset,
     ellipse_pair_geometry,
+    solve_in_first_frame,
+    swapped_kind,
 )
 from .rounded_rect import contact_reach, frame_contact, frame_half_extents, frames_apart
 
@@ -74,7 +76,22 @@ def ellipse_pair_force(x1, y1, c1, s1, a1, b1, x2, y2, c2, s2, a2, b2, stiffness
 
     Returns the common tuple plus the pair's kind (DISJOINT, CROSSING, CONTAINED_*) and
     its number of intersection points.
+
+    The outlines are intersected in the frame of the smaller ellipse (see
+    ``ellipse.solve_in_first_frame``): a small ellipse that barely pokes out of a large
+    one is resolved where its dip stands out of the rounding of f.
     """
+    if solve_in_first_frame(a1, b1, a2, b2):
+        return _ellipse_pair_force(x1, y1, c1, s1, a1, b1, x2, y2, c2, s2, a2, b2, stiffness, roots, entering)
+    fx, fy, t2, t1, cx, cy, m, kind, n = _ellipse_pair_force(
+        x2, y2, c2, s2, a2, b2, x1, y1, c1, s1, a1, b1, stiffness, roots, entering
+    )
+    return -fx, -fy, t1, t2, cx, cy, m, swapped_kind(kind), n
+
+
+@jit()
+def _ellipse_pair_force(x1, y1, c1, s1, a1, b1, x2, y2, c2, s2, a2, b2, stiffness, roots, entering):
+    """The chord law, solved in the circle frame of ellipse 1."""
     kind, n, A, B, C, D, E = ellipse_pair_geometry(
         x1, y1, c1, s1, a1, b1, x2, y2, c2, s2, a2, b2, roots, entering
     )

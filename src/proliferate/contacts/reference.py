@@ -90,6 +90,18 @@ def ulp_spread(e1, e2, ref):
     return spread
 
 
+def stable_count(e1, e2, count):
+    """Whether the reference count is ``count`` for every one-ulp neighbour of the input
+    (the count is then determined by the float64 numbers themselves)."""
+    with mp.workdps(DPS):
+        return all(len(_points_on_first(p1, p2)) == count for p1, p2 in ulp_neighbours(e1, e2))
+
+
+def poking_chord(points, e1, e2):
+    """Chord of a two-point pair relative to the larger ellipse's size."""
+    return float(np.hypot(*(points[1] - points[0]))) / max(e1[2], e1[3], e2[2], e2[3])
+
+
 def _match_error(ours, ref):
     """Largest distance from a reference point to its nearest computed point."""
     if len(ref) == 0:
