@@ -12,7 +12,9 @@ from proliferate.analysis import (
     nematic_tensor, orientation_correlation, pairs_within, particle_areas, radial_flow,
     region_stress, scalar_order, stress_profile, touching_pairs, viscous_flux,
 )
-from proliferate.contacts import ellipse_intersections, rounded_rect_contact
+import shapely
+import shapely.affinity
+from shapely.geometry import LineString, Point, Polygon
 from proliferate.engine import dynamics as D
 
 
@@ -180,7 +182,14 @@ def test_uniform_extension_gives_the_ratio_of_its_rates():
     assert ratio == pytest.approx(e_par / e_perp, rel=0.03)
     stats = local_velocity_statistics(vp, vq, order, a_e=1.5)
     assert stats["top1"]["n"] == 60 and stats["low10"]["n"] == 600
-    assert viscous_flux(4.0, 1.0, 2.0) == pytest.approx(min(np.sqrt(2.0), np.sqrt(2.0)))
+
+
+def test_viscous_flux_takes_the_smaller_rescaled_component():
+    """Values where the two branches differ, each way round: min, not max or either one."""
+    # sqrt(4 / 0.5) = 2.83 against sqrt(1 * 0.5) = 0.71: the across branch
+    assert viscous_flux(4.0, 1.0, 0.5) == pytest.approx(np.sqrt(0.5), rel=1e-15)
+    # sqrt(1 / 4) = 0.5 against sqrt(9 * 4) = 6: the along branch
+    assert viscous_flux(1.0, 9.0, 4.0) == pytest.approx(0.5, rel=1e-15)
 
 
 def test_binned_tails_match_the_exact_tails_of_the_samples():
@@ -275,25 +284,29 @@ def test_packing_of_a_known_lattice():
     assert len(boxes("disk", 15.0, disk_radius=10.0)) == 0
 
 
-def _naive_touching(x, y, th, L, shape, a_d):
+def _outline(x, y, th, L, shape, a_d, quad_segs=64):
+    """The particle's outline as a shapely polygon: the buffered inner frame of a rod, a
+    scaled circle for an ellipse; and the largest distance of the polygon from the
+    true outline (inscribed, so the polygon lies inside)."""
     W = np.sqrt(2 / a_d)
-    rc = min(1, a_d / 2) * W / 2
-    out = set()
-    for i in range(len(x)):
-        for j in range(i + 1, len(x)):
-            if shape == "rod":
-                sd, _, _ = rounded_rect_contact((x[i], y[i], th[i], L[i], W, rc), (x[j], y[j], th[j], L[j], W, rc))
-                hit = sd < 2 * rc
-            else:
-                e1, e2 = (x[i], y[i], L[i] / 2, W / 2, th[i]), (x[j], y[j], L[j] / 2, W / 2, th[j])
-                hit = len(ellipse_intersections(e1, e2)) > 0
-            if hit:
-                out.add((i, j))
-    return out
+    if shape == "rod":
+        rc = min(1, a_d / 2) * W / 2
+        hx, hy = max(L / 2 - rc, 0.0), max(W / 2 - rc, 0.0)
+        c, s = np.cos(th), np.sin(th)
+        corners = [(x + sx * hx * c - sy * hy * s, y + sx * hx * s + sy * hy * c) for sx, sy in ((-1, -1), (1, -1), (1, 1), (-1, 1))]
+        frame = Polygon(corners) if hx > 0 and hy > 0 else (LineString([corners[0], corners[2]]) if hx + hy > 0 else Point(x, y))
+        return frame.buffer(rc, quad_segs=quad_segs), rc * (1 - np.cos(np.pi / 4 / quad_segs))
+    circle = Point(0.0, 0.0).buffer(1.0, quad_segs=quad_segs)
+    poly = shapely.affinity.rotate(shapely.affinity.scale(circle, L / 2, W / 2, origin=(0, 0)), th, origin=(0, 0), use_radians=True)
+    return shapely.affinity.translate(poly, x, y), max(L, W) / 2 * (1 - np.cos(np.pi / 4 / quad_segs))
 
 
 @pytest.mark.parametrize("shape", ["rod", "ellipse"])
-def test_touching_pairs_match_naive(shape):
+def test_touching_pairs_match_polygon_outlines(shape):
+    """Touching pairs against shapely polygons of the outlines, no contact kernel: every
+    pair whose inscribed polygons overlap is found, and no pair whose polygons are apart
+    by more than the polygon error is.  Pairs within that error either way are
+    the only ones left undecided."""
     rng = np.random.default_rng(7)
     a_d = 2.5
     n = 150
@@ -302,5 +315,21 @@ def test_touching_pairs_match_naive(shape):
     L = (1 + rng.uniform(0, 1, n)) * a_d * np.sqrt(2 / a_d) / 2
     i, j = touching_pairs(x, y, th, L, shape, a_d)
     got = {(min(a, b), max(a, b)) for a, b in zip(i, j)}
-    assert got == _naive_touching(x, y, th, L, shape, a_d) and len(got) > 20
+    polys = [_outline(x[k], y[k], th[k], L[k], shape, a_d) for k in range(n)]
+    sure = undecided = 0
+    for a in range(n):
+        for b in range(a + 1, n):
+            (pa, ea), (pb, eb) = polys[a], polys[b]
+            band = ea + eb
+            if pa.intersects(pb):  # inscribed polygons overlap: so do the outlines
+                assert (a, b) in got, (a, b)
+                sure += 1
+            elif pa.distance(pb) > band:  # apart by more than the polygons' error
+                assert (a, b) not in got, (a, b)
+            else:
+                undecided += 1
+    assert sure > 20 and undecided < 0.1 * sure
+
+
+def test_folded_angle():
     assert np.allclose(folded_angle_deg([0.1, 3.0, 1.0], [0.1 + np.pi, 0.0, 1.0 + np.pi / 2]), [0.0, np.degrees(np.pi - 3.0), 90.0])

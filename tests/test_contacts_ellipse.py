@@ -70,7 +70,24 @@ def test_chord_midpoint_and_direction(category):
         # the reference chord of a nearly tangent pair is itself only as good as its ends
         ends_err = 4 * np.spacing(max(pos, size)) / np.linalg.norm(chord)
         assert direction_err <= 1e-14 + ends_err, (e1, e2, direction_err)
+        # and it points the way that shrinks the overlap (U = k_e * lens area): moving 1
+        # along +f loses area, along -f gains it (shapely polygons, no kernel involved)
+        h = 1e-4 * size
+        step = h * f / np.linalg.norm(f)
+        lens = lambda d: _polygon(e1, d).intersection(_polygon(e2)).area
+        assert lens(step) < lens(-step), (e1, e2)
         assert abs(np.linalg.norm(f) / k - np.linalg.norm(chord)) <= 1e-13 * size + 2 * ends_tol
+
+
+def _polygon(e, shift=(0.0, 0.0), segments=2048):
+    """An ellipse as a shapely polygon (vertices on the outline), moved by ``shift``."""
+    from shapely.geometry import Polygon
+
+    cx, cy, a, b, t = e
+    s = np.linspace(0, 2 * np.pi, segments, endpoint=False)
+    u, v = a * np.cos(s), b * np.sin(s)
+    return Polygon(np.column_stack([cx + shift[0] + np.cos(t) * u - np.sin(t) * v,
+                                    cy + shift[1] + np.sin(t) * u + np.cos(t) * v]))
 
 
 def _force_tol(k, e1, e2, chord, shift=0.0):

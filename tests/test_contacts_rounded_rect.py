@@ -125,10 +125,31 @@ def test_parallel_flat_sides_use_the_midpoint_of_the_overlap():
         lo, hi = max(a.min(), b.min()), min(a.max(), b.max())
         assert p1 @ u == pytest.approx(0.5 * (lo + hi), abs=1e-12)
         assert p2 @ u == pytest.approx(0.5 * (lo + hi), abs=1e-12)
-        # so the force has no torque about a centre it is aligned with
+        # the force is normal to the sides (along v) at the midpoint, so the torque about
+        # each centre is the lever of the midpoint along u times the force
         f, t1, t2, c, h = rod_force(r1, r2, 10.0)
-        if abs(along) < 1e-15 and abs(b.min() + b.max()) < 1e-12:
-            assert abs(t1) < 1e-12
+        R1, R2 = r1[5], r2[5]
+        reach = R1 + R2
+        hertz = 0.5 * 10.0 * np.sqrt(R1 * R2 / reach) * (reach - gap) ** 1.5 if gap < reach else 0.0
+        assert f @ v == pytest.approx(-hertz, rel=1e-12, abs=1e-300)  # r2 sits on the +v side
+        assert abs(f @ u) <= 1e-12 * hertz
+        mid = 0.5 * (lo + hi)
+        assert t1 == pytest.approx((mid - np.array(r1[:2]) @ u) * (f @ v), rel=1e-9, abs=1e-12 * hertz)
+        assert t2 == pytest.approx(-(mid - c2 @ u) * (f @ v), rel=1e-9, abs=1e-12 * hertz)
+
+
+def test_centred_parallel_rods_feel_no_torque():
+    """Equal rods side by side, centres on one normal: the midpoint is on both axes."""
+    for a_d in (0.5, 1.5, 4.0):
+        W = np.sqrt(2 / a_d)
+        R = min(1.0, a_d / 2) * W / 2
+        L = 1.4 * a_d * W / 2
+        for theta in (0.0, 0.3, 2.0):
+            u = np.array([np.cos(theta), np.sin(theta)])
+            vv = np.array([-u[1], u[0]])
+            c2 = 0.97 * W * vv
+            f, t1, t2, _c, h = rod_force((0.0, 0.0, theta, L, W, R), (c2[0], c2[1], theta, L, W, R), 10.0)
+            assert h > 0 and abs(t1) < 1e-12 * np.hypot(*f) and abs(t2) < 1e-12 * np.hypot(*f)
 
 
 def test_parallel_penetrating_flat_sides_use_the_midpoint():
@@ -214,21 +235,75 @@ def test_daughters_of_a_spherocylinder_touch_without_force():
         assert np.hypot(*f) < 1e-12 and abs(t1) < 1e-12
 
 
-def test_load_centroid_equals_closest_points_for_clear_point_contacts():
-    """Away from parallel sides the two rules agree (contacts well inside the reach)."""
+def _depth_centroid(r1, r2, normal, reach, samples=20001):
+    """Centroid, along the tangent of ``normal``, of the overlap depth ``reach - gap``
+    between the two frames, by quadrature over lines along the normal (shapely): the
+    load-centroid rule computed without the kernel."""
+    n = np.asarray(normal)
+    t = np.array([-n[1], n[0]])
+    f1, f2 = frame_geometry(r1), frame_geometry(r2)
+    pts = np.vstack([frame_vertices(r1), frame_vertices(r2)])
+    taus = np.linspace((pts @ t).min(), (pts @ t).max(), samples)
+    far = 10.0 * (np.abs(pts).max() + 1.0)
+    w = np.zeros(samples)
+    for k, tau in enumerate(taus):
+        line = LineString([tau * t - far * n, tau * t + far * n])
+        a, b = f1.intersection(line), f2.intersection(line)
+        if a.is_empty or b.is_empty:
+            continue
+        gap = (np.asarray(shapely.get_coordinates(a)) @ n).min() - (np.asarray(shapely.get_coordinates(b)) @ n).max()
+        w[k] = max(reach - gap, 0.0)
+    return float(np.sum(taus * w) / np.sum(w))
+
+
+@pytest.mark.parametrize("kind", ["prolate", "oblate"])
+def test_load_centroid_is_the_centroid_of_the_overlap_depth(kind):
+    """Near-parallel rods side by side: the contact point of the load-centroid rule is
+    the depth centroid of the quadrature above; the signed distance is shapely's frame
+    distance.  Spherocylinder frames are segments, so the two agree to quadrature
+    error; rectangular frames add slivers of width ~ angle * W at the corners."""
+    rng = np.random.default_rng(8)
+    checked = 0
+    for _ in range(20):
+        r1 = random_rod(rng, kind)
+        tilt = 10.0 ** rng.uniform(-3, -1.5) * rng.choice([-1, 1])
+        other = random_rod(rng, kind)
+        u = np.array([np.cos(r1[2]), np.sin(r1[2])])
+        v = np.array([-u[1], u[0]])
+        hy1, hy2 = max(r1[4] / 2 - r1[5], 0), max(other[4] / 2 - other[5], 0)
+        hx = min(r1[3] / 2 - r1[5], other[3] / 2 - other[5])
+        if hx < 0.05:
+            continue  # no flat side along the axis to lie against
+        along = rng.uniform(-0.4, 0.4) * hx  # the facing sides overlap over most of their length
+        c2 = along * u + (hy1 + hy2 + rng.uniform(0.2, 0.9) * 2 * r1[5]) * v
+        r2 = (c2[0], c2[1], r1[2] + tilt) + other[3:]
+        sd, p1, p2 = rounded_rect_contact(r1, r2)
+        assert sd == pytest.approx(frame_geometry(r1).distance(frame_geometry(r2)), abs=1e-12)
+        reach = r1[5] + r2[5]
+        if not 0 < sd < reach:
+            continue
+        n = rounded_rect_contact_normal(r1, r2)
+        t = np.array([-n[1], n[0]])
+        ref = _depth_centroid(r1, r2, n, reach)
+        tol = 2e-4 * r1[3] + (0.0 if kind == "prolate" else 4 * abs(tilt) * r1[4])
+        assert p1 @ t == pytest.approx(ref, abs=tol) and p2 @ t == pytest.approx(ref, abs=tol)
+        checked += 1
+    assert checked >= 8
+
+
+def test_load_centroid_and_closest_points_agree_for_crossed_rods():
+    """Rods crossing at a clear angle touch in a short stretch around the closest point,
+    so both rules give nearly the same contact point, and the same signed distance."""
     agree = 0
     for r1, r2 in random_pairs(400, seed=8, spread=0.8):
         sd, p1, p2 = rounded_rect_contact(r1, r2, rule="closest")
         if not (0 < sd < r1[5] + r2[5]):
             continue
-        n = rounded_rect_contact_normal(r1, r2)
-        # angle between the two frames' facing directions: skip near-parallel sides
         dt = (r1[2] - r2[2]) % (np.pi / 2)
         if min(dt, np.pi / 2 - dt) < 0.3:
             continue
         sdc, c1, c2 = rounded_rect_contact(r1, r2)
-        assert sdc == sd
-        # the centroid stays within the short overlap stretch around the closest point
+        assert sdc == pytest.approx(frame_geometry(r1).distance(frame_geometry(r2)), abs=1e-12)
         reach = r1[5] + r2[5]
         assert np.hypot(*(c1 - p1)) <= (reach - sd) / np.tan(0.3) + 1e-12
         agree += 1

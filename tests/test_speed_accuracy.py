@@ -37,15 +37,30 @@ def integrators(tmp_path_factory):
 
 
 def test_integrator_study_compares_against_the_reference_and_records_failures(integrators):
+    """Errors are |method - reference| of the observables, each side recomputed here from
+    its own evolution of the shared colony (outside the study's code path)."""
+    from proliferate.config import validate
+    from proliferate.speed_accuracy.integrators import OBSERVABLES, colony_state, evolve, observables
+
     ds, _ = integrators
-    ref = ds.isel(method=0)
-    for k in ("Q_yy", "stress_anisotropy", "packing_fraction", "max_overlap"):
-        assert float(ref[f"{k}_error"]) == 0.0  # the reference itself: deterministic, bit for bit
+    ref_cfg = dict(validate(SCENE), **REFERENCE)
+    st0 = colony_state(ref_cfg, 2.0)
+    ref = observables(ref_cfg, evolve(ref_cfg, st0, 0.1)[0], 2.0)
+    euler_cfg = dict(validate(SCENE), integrator="euler", step_control="adaptive", dx_max=0.005)
+    euler_obs = observables(euler_cfg, evolve(euler_cfg, st0, 0.1)[0], 2.0)
     euler = ds.isel(method=1)
-    assert not bool(euler["failed"]) and np.isfinite(float(euler["Q_yy_error"]))
+    assert not bool(euler["failed"])
+    for k in OBSERVABLES:
+        assert float(ds[f"{k}_reference"]) == ref[k]  # deterministic: the same bits again
+        assert float(euler[k]) == euler_obs[k]
+        assert float(euler[f"{k}_error"]) == abs(euler_obs[k] - ref[k])
+    assert any(float(euler[f"{k}_error"]) > 0 for k in OBSERVABLES)  # a coarser method differs
+    # the reference method itself, rerun as a method, reproduces the reference bit for bit
+    assert all(float(ds.isel(method=0)[f"{k}_error"]) == 0.0 for k in OBSERVABLES)
     broken = ds.isel(method=2)  # a fixed step far beyond the stability limit
-    assert bool(broken["failed"]) and "max_overlap" in str(broken["message"]) + "non-finite"
-    assert np.isnan(float(broken["Q_yy"]))  # never a number from a run that blew up
+    msg = str(broken["message"])
+    assert bool(broken["failed"]) and ("max_overlap" in msg or "non-finite" in msg), msg
+    assert all(np.isnan(float(broken[k])) for k in OBSERVABLES)  # never a number from a run that blew up
     # stiffness factor 1 with the scene's own stepping is the adaptive Euler default run
     assert ds["stiffness_factor"].values.tolist() == [0.5, 1.0]
     assert np.all(np.isfinite(ds["stiffness_Q_yy"]))
