@@ -70,32 +70,112 @@ def test_two_overlapping_particles_relax_apart_along_the_normal(shape):
     assert abs(st["th"][0]) < 1e-6 and abs(st["th"][1]) < 1e-6  # no spurious rotation
 
 
+def _outline_polygon(shape, x, y, theta, L, W, rc, segs=256):
+    """Outline of one particle as a shapely polygon (independent of the engine)."""
+    c, s = np.cos(theta), np.sin(theta)
+    if shape == "rod":
+        hx, hy = max(L / 2 - rc, 0), max(W / 2 - rc, 0)
+        pts = [(x + sx * hx * c - sy * hy * s, y + sx * hx * s + sy * hy * c) for sx, sy in ((-1, -1), (1, -1), (1, 1), (-1, 1))]
+        frame = Polygon(pts) if hx > 0 and hy > 0 else (shapely.LineString([pts[0], pts[2]]) if hx + hy > 0 else Point(x, y))
+        return frame.buffer(rc, quad_segs=segs)
+    t = np.linspace(0, 2 * np.pi, 4 * segs, endpoint=False)
+    u, v = L / 2 * np.cos(t), W / 2 * np.sin(t)
+    return Polygon(np.column_stack([x + c * u - s * v, y + s * u + c * v]))
+
+
 @pytest.mark.parametrize("shape,a_d", [("rod", 4.0), ("rod", 0.75), ("ellipse", 2.5), ("ellipse", 0.6)])
-def test_division_places_daughters_and_conserves_area(shape, a_d):
+def test_division_places_daughters_inside_the_mother(shape, a_d):
+    """The engine's daughters, drawn from its state as polygons: they tile the mother's
+    outline except the corner roundings of the new ends (rods: (4 - pi) R_c^2 in all;
+    ellipses: the two half-length ellipses have the mother's area but not its outline),
+    never overlap each other, and carry fresh ids and g = 0."""
     cfg, ip, fp = arrays_for(dict(shape=shape, aspect=a_d, geometry="disk", disk_radius=20.0))
     W = fp[D.F_WIDTH]
     rc = fp[D.F_RC]
     theta = 0.7
     st = state([1.0], [2.0], [theta], [1.0 - 1e-9])
     L_div = a_d * W
+    mother = _outline_polygon(shape, 1.0, 2.0, theta, L_div, W, rc)
     status, t, counters, _ = advance(st, 1e-6, ip, fp)
     assert status == D.OK and st["n"] == 2 and counters[D.C_DIVISIONS] == 1
-    n = np.array([np.cos(theta), np.sin(theta)])
-    pos = np.stack([st["x"][:2], st["y"][:2]], axis=1)
-    assert np.allclose(pos[0], [1, 2] + L_div / 4 * n, atol=1e-6)
-    assert np.allclose(pos[1], [1, 2] - L_div / 4 * n, atol=1e-6)
     assert np.all(st["th"][:2] == theta) and np.all(st["g"][:2] == 0.0)
     assert sorted(st["ids"][:2]) == [100, 101]  # fresh ids
+    L = (1 + st["g"][:2]) * a_d * W / 2
+    d = [_outline_polygon(shape, st["x"][k], st["y"][k], st["th"][k], L[k], W, rc) for k in range(2)]
+    assert d[0].intersection(d[1]).area < 1e-9  # they touch, not overlap
+    union = d[0].union(d[1])
     if shape == "rod":
-        area = lambda L: rod_area(L, W, rc)
-        loss = (4 - np.pi) * rc**2
+        assert union.difference(mother).area < 1e-6 * mother.area  # inside the mother
+        assert mother.area - union.area == pytest.approx((4 - np.pi) * rc**2, rel=2e-3, abs=1e-7)
     else:
-        area = lambda L: np.pi * L * W / 4
-        loss = 0.0
-    assert 2 * area(L_div / 2) == pytest.approx(area(L_div) - loss, rel=1e-12)
+        assert union.area == pytest.approx(mother.area, rel=1e-4)
+        assert mother.difference(union).area == pytest.approx(union.difference(mother).area, rel=1e-3)
     # the daughters touch without overlapping: no force
     f = forces(st, ip, fp)
     assert np.abs(f["fx"]).max() < 1e-6 and np.abs(f["fy"]).max() < 1e-6
+
+
+@pytest.mark.parametrize("geometry", ["channel", "disk"])
+def test_particles_leaving_the_domain_are_removed_at_that_step_and_never_return(geometry):
+    """Free particles (no contacts, no growth to speak of) placed just inside the open
+    boundary and pushed out by nothing but a neighbour: each is removed at the first
+    step that ends with its centre outside, counted once, and its id never reappears."""
+    extra = dict(channel_width=12.0, channel_length=10.0) if geometry == "channel" else dict(disk_radius=5.0)
+    cfg, ip, fp = arrays_for(dict(shape="rod", aspect=2.0, geometry=geometry, growth_rate_min=1e-9,
+                                  growth_rate_max=2e-9, step_control="fixed", dt_fixed=1e-3, **extra))
+    W = fp[D.F_WIDTH]
+    edge = 5.0
+    # three pairs overlapping along the outward direction; the outer one of each pair
+    # is pushed across the boundary, the inner one inwards; one lone particle far inside
+    xs, ys = [], []
+    for k, phi in enumerate((0.3, 1.7, 4.0)):
+        e = np.array([0.0, 1.0]) if geometry == "channel" else np.array([np.cos(phi), np.sin(phi)])
+        base = (np.array([-4.0 + 4.0 * k, 0.0]) if geometry == "channel" else np.zeros(2))
+        side = 1.0 if k % 2 == 0 else -1.0
+        e = e * (side if geometry == "channel" else 1.0)
+        outer = base + e * (edge - 0.3 * W)
+        inner = outer - e * 0.8 * W
+        for p in (outer, inner):
+            xs.append(p[0])
+            ys.append(p[1])
+    xs.append(0.0)
+    ys.append(0.0)
+    n0 = len(xs)
+    # growth axis across the push, so the push is a clean side-by-side Hertz contact
+    ths = [np.arctan2(ys[i], xs[i]) + np.pi / 2 if geometry == "disk" else 0.0 for i in range(n0)]
+    st = state(xs, ys, ths, [0.5] * n0)
+    outer_ids = {0, 2, 4}
+    seen_out = {}
+    t = 0.0
+    for step in range(400):
+        ids_before = set(st["ids"][: st["n"]].tolist())
+        x_prev, y_prev = st["x"][: st["n"]].copy(), st["y"][: st["n"]].copy()
+        status, t, counters, _ = advance(st, t + 1e-3, ip, fp, t=t)
+        assert status == D.OK
+        ids_after = set(st["ids"][: st["n"]].tolist())
+        assert ids_after <= ids_before  # nothing reappears, nothing new
+        for i in ids_before - ids_after:
+            seen_out[i] = step
+        # everything still there has its centre inside
+        x, y = st["x"][: st["n"]], st["y"][: st["n"]]
+        inside = np.abs(y) <= edge if geometry == "channel" else np.hypot(x, y) <= edge
+        assert inside.all()
+        if len(seen_out) == 3:
+            break
+    assert set(seen_out) == outer_ids  # exactly the pushed-out particles
+    assert st["n"] == n0 - 3
+
+
+def test_removal_counter_counts_each_removed_particle_once():
+    cfg, ip, fp = arrays_for(dict(shape="ellipse", aspect=2.0, geometry="disk", disk_radius=3.0,
+                                  growth_rate_min=1e-9, growth_rate_max=2e-9))
+    # four particles already outside, two inside: one step removes the four
+    st = state([3.5, -3.2, 0.0, 0.0, 0.5, -0.5], [0.0, 0.0, 3.1, -4.0, 0.0, 0.0], [0.0] * 6, [0.2] * 6)
+    status, t, counters, _ = advance(st, 1e-4, ip, fp)
+    assert status == D.OK and st["n"] == 2 and counters[D.C_REMOVED] == 4
+    assert sorted(st["ids"][:2]) == [4, 5]
+    status, t, counters2, _ = advance(st, 2e-4, ip, fp, t=t)
+    assert counters2[D.C_REMOVED] == 0 and st["n"] == 2
 
 
 def test_periodic_images_interact_across_the_channel_side():
@@ -172,3 +252,25 @@ def test_mobilities_match_polygon_moments():
             assert rod_polar_moment(L, W, rc) == pytest.approx(J, rel=1e-5)
     a, b = 0.8, 0.3  # ellipse J = A (a^2 + b^2) / 4 = pi a b (a^2 + b^2) / 4
     assert ellipse_polar_moment(2 * a, 2 * b) == pytest.approx(np.pi * a * b * (a * a + b * b) / 4)
+
+
+@pytest.mark.parametrize("shape", ["rod", "ellipse"])
+def test_hard_walls_let_no_particle_through(shape, tmp_path):
+    """A walled channel filled and pressed for a while: no centre ever beyond a wall,
+    and no outline deeper into a wall than the overlap bound allows."""
+    out = str(tmp_path / "walls.nc")
+    Run(dict(shape=shape, aspect=2.0, geometry="channel", channel_width=8.0, channel_length=10.0,
+             channel_walls=True, t_end=3.0, seed=4), out).run()
+    traj = read_trajectory(out)
+    W = float(traj.attrs["width"])
+    assert traj.complete and traj.attrs["n_wall_contacts"] > 0 and traj.n_particles[-1] > 20
+    for f in traj.frames:
+        assert np.all(np.abs(f["x"]) < 4.0)
+        # the outline's reach across: rods' frame plus R_c, ellipses' support function
+        c, s = np.abs(np.cos(f["theta"])), np.abs(np.sin(f["theta"]))
+        if shape == "rod":
+            rc = float(traj.attrs["corner_radius"])
+            reach = (f["length"] / 2 - rc) * c + (W / 2 - rc) * s + rc
+        else:
+            reach = np.sqrt((f["length"] / 2 * c) ** 2 + (W / 2 * s) ** 2)
+        assert np.all(np.abs(f["x"]) + reach - 4.0 < 0.5 * W)
