@@ -155,3 +155,42 @@ def test_packing_statistics_pool_over_geometries(tmp_path):
     agg = aggregate_packing([out])
     assert float(agg["count"].sum()) == ds.attrs["n_boxes"]
     assert agg["phi_mean"].dims == ("shape", "a_d", "xi")
+
+
+@pytest.fixture(scope="module")
+def extreme_channels(tmp_path_factory):
+    """Prolate rods (a_d = 4) and oblate ellipses (a_d = 0.5) in a small channel."""
+    d = tmp_path_factory.mktemp("extreme")
+    out = {}
+    for shape, a_d in (("rod", 4.0), ("ellipse", 0.5)):
+        p = str(d / f"{shape}.nc")
+        Run(dict(shape=shape, aspect=a_d, geometry="channel", channel_width=9.0, channel_length=12.0,
+                 t_end=4.5, seed=1), p).run()
+        out[shape] = p
+    return out
+
+
+def test_channel_order_has_the_papers_sign_at_the_extreme_aspects(extreme_channels):
+    """Prolate particles align with the channel (Q_yy > 0), oblate ellipses across it."""
+    q = {s: float(channel_statistics(p, 3.0, 2.0).Q_yy_mean) for s, p in extreme_channels.items()}
+    assert q["rod"] > 0.05 and q["ellipse"] < -0.2, q
+
+
+def test_channel_stress_profile_is_the_force_balance_parabola(extreme_channels):
+    """Force balance on a slab: d sigma_yy / dy = zeta phi v_y with v_y = (dv_y/dy) y, so
+    sigma_yy(y) = (zeta phi dv_y/dy / 2) (y^2 - (L/2)^2): the contact virial (forces)
+    against the flow measured from positions and the packing from the outlines."""
+    from proliferate.analysis import particle_areas
+    from proliferate.io import read_trajectory
+
+    for shape, p in extreme_channels.items():
+        ds = channel_statistics(p, 3.0, 2.0, profile_bins=8)
+        traj = read_trajectory(p)
+        a_d = traj.config["aspect"]
+        phi = np.mean([particle_areas(f["length"], shape, a_d).sum() / (9.0 * 12.0)
+                       for t, f in zip(traj.time, traj.frames) if t >= 3.0])
+        c2, c1, c0 = np.polyfit(ds.y.values, ds.sigma_yy_profile.values, 2)
+        expect = phi * float(ds.dvy_dy_mean) / 2  # zeta = 1
+        assert c2 == pytest.approx(expect, rel=0.25), shape
+        assert abs(c1) * 6.0 < 0.15 * abs(c0)  # symmetric about the centre
+        assert c0 == pytest.approx(-c2 * 36.0, rel=0.25), shape  # zero at the outlets y = +-6
