@@ -115,9 +115,11 @@ def main(argv=None):
     args = build_parser().parse_args(argv)
     logging.basicConfig(level=logging.WARNING if args.quiet else logging.INFO,
                         format="%(asctime)s %(name)s %(levelname)s %(message)s", stream=sys.stderr)
+    from .io import TrajectoryError
+
     try:
         return args.func(args)
-    except ConfigError as err:
+    except (ConfigError, TrajectoryError) as err:
         print(f"proliferate: {err}", file=sys.stderr)
         return 2
 

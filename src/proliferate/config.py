@@ -143,7 +143,22 @@ def validate(cfg):
         raise ConfigError("config keys 'growth_rate_min'/'growth_rate_max': the minimum exceeds the maximum")
     if out["dt_max"] < out["dt_min"]:
         raise ConfigError("config keys 'dt_min'/'dt_max': dt_min exceeds dt_max")
+    _check_seed_region(out)
     return out
+
+
+def _check_seed_region(cfg):
+    """The initial particles are placed in a disk of radius seed_radius at the centre:
+    it must lie inside the domain, or they would start outside it."""
+    if cfg["geometry"] == "channel":
+        room = 0.5 * min(cfg["channel_width"], cfg["channel_length"])
+        where = f"half the smaller side of the channel ({cfg['channel_width']:g} x {cfg['channel_length']:g})"
+    else:
+        room = cfg["disk_radius"]
+        where = "disk_radius"
+    if cfg["seed_radius"] > room:
+        raise ConfigError(f"config key 'seed_radius': {cfg['seed_radius']:g} places particles outside the domain; "
+                          f"it must be <= {room:g} ({where})")
 
 
 def load_yaml(path):

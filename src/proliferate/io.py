@@ -14,6 +14,16 @@ import os
 import netCDF4
 import numpy as np
 
+# Version of the file layout below; a file of another version is refused by name.
+TRAJECTORY_FORMAT = "1"
+TITLE = "proliferate trajectory"
+
+
+class TrajectoryError(ValueError):
+    """A file that is not a readable, complete trajectory of this layout; the message
+    names the file and what is wrong with it."""
+
+
 # name: (dtype, long_name, units)
 PARTICLE_VARIABLES = {
     "id": ("i8", "unique particle id (daughters get fresh ids)", "1"),
@@ -101,6 +111,7 @@ def write_trajectory(path, time, counts, particles, frame_variables=None, attrs=
             var[:] = np.asarray(values, dtype=np.float64)
         ds.Conventions = "CF-1.8"
         ds.featureType = "trajectory"
+        ds.trajectory_format = TRAJECTORY_FORMAT
         for key, value in sorted((attrs or {}).items()):
             ds.setncattr(key, _attr(value))
     os.replace(tmp, path)
@@ -114,16 +125,67 @@ def _attr(value):
     return value
 
 
-def read_trajectory(path):
-    """Read a trajectory written by the engine; returns a :class:`Trajectory`."""
-    with netCDF4.Dataset(path) as ds:
-        counts = ds["n_particles"][:].filled().astype(np.int64)
-        arrays = {name: ds[name][:].filled() for name in PARTICLE_VARIABLES if name in ds.variables}
-        time = ds["time"][:].filled()
+def read_trajectory(path, require_complete=False):
+    """Read a trajectory written by the engine; returns a :class:`Trajectory`.
+
+    Raises :class:`TrajectoryError` naming the file when it is missing, damaged, not a
+    netCDF file, not a proliferate trajectory, of another layout version, or (with
+    ``require_complete``) the file of a run that stopped early or never finished.
+    """
+    if not os.path.exists(path):
+        raise TrajectoryError(f"trajectory {path}: no such file")
+    try:
+        ds = netCDF4.Dataset(path)
+    except OSError as err:
+        raise TrajectoryError(f"trajectory {path}: not a readable netCDF file ({err}); "
+                              "it may be damaged or truncated: run its simulation again") from None
+    with ds:
         attrs = {k: ds.getncattr(k) for k in ds.ncattrs()}
-        frame_vars = {
-            name: ds[name][:].filled()
-            for name, var in ds.variables.items()
-            if var.dimensions == ("frame",) and name not in ("time", "n_particles")
-        }
-    return Trajectory(time, counts, ragged_to_frames(counts, arrays), attrs, frame_vars)
+        if attrs.get("title") != TITLE or "n_particles" not in ds.variables:
+            raise TrajectoryError(f"trajectory {path}: a netCDF file, but not a proliferate trajectory "
+                                  f"(title {attrs.get('title', '')!r})")
+        version = str(attrs.get("trajectory_format", TRAJECTORY_FORMAT))  # files before the attribute: 1
+        if version != TRAJECTORY_FORMAT:
+            raise TrajectoryError(f"trajectory {path}: layout version {version}, this proliferate reads "
+                                  f"version {TRAJECTORY_FORMAT}; rerun its simulation with this version")
+        try:
+            counts = ds["n_particles"][:].filled().astype(np.int64)
+            arrays = {name: ds[name][:].filled() for name in PARTICLE_VARIABLES if name in ds.variables}
+            time = ds["time"][:].filled()
+            frame_vars = {
+                name: ds[name][:].filled()
+                for name, var in ds.variables.items()
+                if var.dimensions == ("frame",) and name not in ("time", "n_particles")
+            }
+        except (OSError, RuntimeError, IndexError, KeyError) as err:
+            raise TrajectoryError(f"trajectory {path}: damaged ({err}); run its simulation again") from None
+    try:
+        frames = ragged_to_frames(counts, arrays)
+    except ValueError as err:
+        raise TrajectoryError(f"trajectory {path}: {err}") from None
+    traj = Trajectory(time, counts, frames, attrs, frame_vars)
+    if require_complete and not traj.complete:
+        why = attrs.get("error") or "it did not finish"
+        raise TrajectoryError(f"trajectory {path} is incomplete (complete = {attrs.get('complete')!r}: {why}); "
+                              "its statistics would be silently wrong: fix the run and simulate it again")
+    return traj
+
+
+def write_dataset(ds, path):
+    """Write a statistics dataset (xarray) reproducibly and atomically.
+
+    Variables, coordinates and attributes go in sorted order: xarray's own order can
+    follow set iteration, which differs between processes, and so would the bytes of
+    equal results.  Written to a temporary file, then renamed, so a killed job never
+    leaves a partial file under the final name.
+    """
+    import xarray as xr
+
+    ordered = xr.Dataset(
+        {k: ds[k].variable for k in sorted(ds.data_vars)},
+        coords={k: ds.coords[k].variable for k in sorted(ds.coords)},
+        attrs=dict(sorted(ds.attrs.items())),
+    )
+    tmp = f"{path}.tmp"
+    ordered.to_netcdf(tmp)
+    os.replace(tmp, path)

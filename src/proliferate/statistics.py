@@ -36,7 +36,7 @@ def channel_statistics(path, t_min, band, profile_bins=12, lag=0.1):
     time-averaged profile ``sigma_yy_profile(y)``; and their means as scalars
     (``*_mean``) with standard deviations over time (``*_std``).
     """
-    traj = read_trajectory(path)
+    traj = read_trajectory(path, require_complete=True)
     cfg = traj.config
     if cfg["geometry"] != "channel":
         raise ValueError(f"{path} is a {cfg['geometry']} run, not a channel run")
@@ -101,7 +101,7 @@ def disk_statistics(path, t_min, lag=0.2, angle_bins=18, r_edges=None, every=5, 
     damped-oscillation fit ``corr_a``, ``corr_omega``, ``corr_mu`` (and errors).
     Frames after ``t_max`` are left out (for windowed statistics).
     """
-    traj = read_trajectory(path)
+    traj = read_trajectory(path, require_complete=True)
     cfg = traj.config
     if cfg["geometry"] != "disk":
         raise ValueError(f"{path} is a {cfg['geometry']} run, not a disk run")
@@ -202,7 +202,7 @@ def aggregate_snapshots(paths):
     counts, cols = [], {k: [] for k in ("x", "y", "theta", "length")}
     meta = {}
     for p in paths:
-        traj = read_trajectory(p)
+        traj = read_trajectory(p, require_complete=True)
         f = traj.frames[-1]
         counts.append(len(f["x"]))
         for k in cols:
@@ -228,7 +228,7 @@ def packing_statistics(path, t_min, box=15.0):
     ``phi_sum(xi)`` and ``n(xi)`` for the mean packing per order bin; ``sample_xi``,
     ``sample_phi``: up to ``MAX_SAMPLES`` pairs (NaN-padded) for point clouds.
     """
-    traj = read_trajectory(path)
+    traj = read_trajectory(path, require_complete=True)
     cfg = traj.config
     if cfg["geometry"] == "channel":
         corners = A.boxes("channel", box, channel_width=cfg["channel_width"], channel_length=cfg["channel_length"])
@@ -299,7 +299,7 @@ def local_velocity_statistics(path, t_min, lag=0.1, k=20):
     low-10% and top-1% tails of the pooled samples; plus the most ordered neighbourhood of
     the last frame pair (``sketch_*``) for the figure's sketch panels.
     """
-    traj = read_trajectory(path)
+    traj = read_trajectory(path, require_complete=True)
     cfg = traj.config
     period = cfg["channel_width"] if cfg["geometry"] == "channel" else None
     pairs = A.lagged_pairs(traj, lag, t_min)

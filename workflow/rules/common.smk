@@ -7,14 +7,26 @@ from snakemake.utils import validate as validate_schema
 from proliferate.config import RUNTIME_KEYS, ConfigError, validate as validate_simulation
 from proliferate.speed_accuracy import settings as speed_accuracy_settings
 
-validate_schema(config, "../schemas/config.schema.yaml")
+
+
+def config_error(message):
+    """A bad config stops the workflow before any job with one line naming the key and
+    what is allowed, and exit status 2 (as the proliferate CLI), never a traceback."""
+    print(f"proliferate: {message}", file=sys.stderr)
+    sys.exit(2)
+
+
+try:
+    validate_schema(config, "../schemas/config.schema.yaml")
+except Exception as err:  # snakemake's WorkflowError carries the schema's message
+    config_error(f"config does not match workflow/schemas/config.schema.yaml: {err}")
 try:
     SIMULATION = validate_simulation(config.get("simulation") or {})
 except ConfigError as err:
-    raise ValueError(f"config 'simulation': {err}") from None
+    config_error(f"config 'simulation': {err}")
 for _key in ("shape", "aspect", "geometry", "seed"):
     if _key in (config.get("simulation") or {}):
-        raise ValueError(f"config 'simulation': '{_key}' is set by the grid; put it under 'grid'")
+        config_error(f"config 'simulation': '{_key}' is set by the grid; put it under 'grid'")
 
 
 ANALYSIS_DEFAULTS = {"steady_state_from": 10.0, "centre_band": 3.0, "profile_bins": 12, "flow_lag": 0.2,
@@ -47,6 +59,26 @@ def grid_runs():
         for aspect in g["aspect"]
         for seed in g["seeds"]
     ]
+
+
+def _check_consistency():
+    """Values that are each valid but do not fit together: every run of the grid is
+    validated as the engine will see it (seed region inside each domain), and the lags
+    of the analysis must be whole numbers of snapshot intervals."""
+    for shape, geometry, aspect, seed in grid_runs():
+        try:
+            validate_simulation(dict(SIMULATION, shape=shape, geometry=geometry, aspect=aspect, seed=seed))
+        except ConfigError as err:
+            config_error(f"config 'simulation' for the {geometry} runs of the grid: {err}")
+    interval = SIMULATION["snapshot_interval"]
+    for key in ("flow_lag", "local_velocity_lag"):
+        ratio = ANALYSIS[key] / interval
+        if ratio < 1 - 1e-9 or abs(ratio - round(ratio)) > 1e-6:
+            config_error(f"config 'analysis.{key}': {ANALYSIS[key]:g} must be a whole multiple of "
+                         f"simulation.snapshot_interval = {interval:g} (frames are only that far apart)")
+
+
+_check_consistency()
 
 
 def all_trajectories():
@@ -144,7 +176,10 @@ def package_sources(parts):
 
 
 # The speed/accuracy target (workflow/rules/speed_accuracy.smk)
-SA = speed_accuracy_settings(config.get("speed_accuracy"))
+try:
+    SA = speed_accuracy_settings(config.get("speed_accuracy"))
+except ValueError as err:
+    config_error(str(err))
 SA_DIR = "results/speed_accuracy"
 SA_FIGURES = ("integrators", "stiffness", "contacts", "scaling", "scene")
 

@@ -1,4 +1,5 @@
 """Thin adapter: stack the channel statistics of the grid."""
 from proliferate.statistics import aggregate_channel
+from proliferate.io import write_dataset
 
-aggregate_channel(snakemake.input.stats).to_netcdf(snakemake.output[0])
+write_dataset(aggregate_channel(snakemake.input.stats), snakemake.output[0])

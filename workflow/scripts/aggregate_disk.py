@@ -1,4 +1,5 @@
 """Thin adapter: stack the disk statistics of the grid."""
 from proliferate.statistics import aggregate_disk
+from proliferate.io import write_dataset
 
-aggregate_disk(snakemake.input.stats).to_netcdf(snakemake.output[0])
+write_dataset(aggregate_disk(snakemake.input.stats), snakemake.output[0])

@@ -1,4 +1,5 @@
 """Thin adapter: pool the local-velocity statistics of the grid."""
 from proliferate.statistics import aggregate_local_velocity
+from proliferate.io import write_dataset
 
-aggregate_local_velocity(snakemake.input.stats).to_netcdf(snakemake.output[0])
+write_dataset(aggregate_local_velocity(snakemake.input.stats), snakemake.output[0])

@@ -1,4 +1,5 @@
 """Thin adapter: pool the packing statistics of the grid."""
 from proliferate.statistics import aggregate_packing
+from proliferate.io import write_dataset
 
-aggregate_packing(snakemake.input.stats).to_netcdf(snakemake.output[0])
+write_dataset(aggregate_packing(snakemake.input.stats), snakemake.output[0])

@@ -1,4 +1,5 @@
 """Thin adapter: last frames of the snapshot runs in one file."""
 from proliferate.statistics import aggregate_snapshots
+from proliferate.io import write_dataset
 
-aggregate_snapshots(snakemake.input.runs).to_netcdf(snakemake.output[0])
+write_dataset(aggregate_snapshots(snakemake.input.runs), snakemake.output[0])

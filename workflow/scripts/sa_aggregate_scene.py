@@ -1,4 +1,5 @@
 """Thin adapter: stack the scene-size statistics."""
 from proliferate.speed_accuracy.scene import aggregate_scene
+from proliferate.io import write_dataset
 
-aggregate_scene(snakemake.input.stats).to_netcdf(snakemake.output[0])
+write_dataset(aggregate_scene(snakemake.input.stats), snakemake.output[0])

@@ -5,6 +5,7 @@ import os
 os.environ["NUMBA_NUM_THREADS"] = str(snakemake.threads)  # before numba is imported
 
 from proliferate.speed_accuracy.integrators import integrator_study  # noqa: E402
+from proliferate.io import write_dataset  # noqa: E402
 
 logging.basicConfig(filename=snakemake.log[0], level=logging.INFO)
 s = snakemake.params.study
@@ -15,4 +16,4 @@ methods = [dict(integrator=i, step_control="adaptive", dx_max=d) for i in ("eule
 methods += [dict(integrator="euler", step_control="fixed", dt_fixed=d) for d in s["dt_fixed"]]
 reference = dict(integrator="heun", step_control="adaptive", dx_max=s["reference_dx_max"])
 ds = integrator_study(scene, methods, reference, s["t_start"], s["duration"], s["band"], s["stiffness_factors"])
-ds.to_netcdf(snakemake.output[0])
+write_dataset(ds, snakemake.output[0])

@@ -4,6 +4,7 @@ import os
 os.environ["NUMBA_NUM_THREADS"] = str(snakemake.threads)  # before numba is imported
 
 from proliferate.speed_accuracy.scaling import scaling_study  # noqa: E402
+from proliferate.io import write_dataset  # noqa: E402
 
 s = snakemake.params.study
-scaling_study(sizes=s["sizes"], a_d=s["a_d"], threads=snakemake.threads).to_netcdf(snakemake.output[0])
+write_dataset(scaling_study(sizes=s["sizes"], a_d=s["a_d"], threads=snakemake.threads), snakemake.output[0])

@@ -1,5 +1,6 @@
 """Thin adapter: windowed channel statistics of one scene-size run."""
 from proliferate.speed_accuracy.scene import scene_statistics
+from proliferate.io import write_dataset
 
 s = snakemake.params.study
-scene_statistics(snakemake.input.traj, s["window_ends"], s["span"], s["band"]).to_netcdf(snakemake.output[0])
+write_dataset(scene_statistics(snakemake.input.traj, s["window_ends"], s["span"], s["band"]), snakemake.output[0])

@@ -140,11 +140,7 @@ def initial_state(cfg):
     st = State(n0, max(64, 4 * n0))
     placed = 0
     tries = 0
-    radius = cfg["seed_radius"]
-    if cfg["geometry"] == "channel":
-        radius = min(radius, 0.5 * cfg["channel_width"], 0.5 * cfg["channel_length"])
-    else:
-        radius = min(radius, cfg["disk_radius"])
+    radius = cfg["seed_radius"]  # inside the domain (config.validate)
     while placed < n0:
         tries += 1
         if tries > 100_000:
@@ -310,9 +306,12 @@ class Run:
             if os.path.exists(self.out):
                 os.remove(self.out)
         if os.path.exists(self.out) and not os.path.exists(self.parts):
-            from ..io import read_trajectory
+            from ..io import TrajectoryError, read_trajectory
 
-            existing = read_trajectory(self.out)
+            try:
+                existing = read_trajectory(self.out)
+            except TrajectoryError as err:  # never overwrite what the user did not ask to
+                raise TrajectoryError(f"{err}; pass --restart to replace it or choose another --out") from None
             if existing.attrs.get("config") != self.physics:
                 raise SimulationError(
                     f"{self.out} exists and was made with a different configuration; "
