@@ -74,6 +74,12 @@ def test_seed_region_outside_the_domain_is_refused():
     assert validate(dict(geometry="disk", disk_radius=6.0, seed_radius=6.0))["seed_radius"] == 6.0
 
 
+def test_channel_too_narrow_for_the_cell_list_is_a_config_error():
+    with pytest.raises(ConfigError, match="'channel_width': 8 is too narrow; it must be at least 8.57"):
+        validate(dict(shape="rod", aspect=4.0, geometry="channel", channel_width=8.0, seed_radius=3.0))
+    assert validate(dict(shape="rod", aspect=4.0, geometry="channel", channel_width=8.6))["channel_width"] == 8.6
+
+
 def test_cli_exit_status_2_and_nothing_overwritten(good, tmp_path, capsys):
     assert main(["simulate", "--out", str(tmp_path / "x.nc"), "--set", "seed_radius=100"]) == 2
     assert "seed_radius" in capsys.readouterr().err

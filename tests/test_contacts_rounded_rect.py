@@ -235,7 +235,7 @@ def test_daughters_of_a_spherocylinder_touch_without_force():
         assert np.hypot(*f) < 1e-12 and abs(t1) < 1e-12
 
 
-def _depth_centroid(r1, r2, normal, reach, samples=20001):
+def _depth_centroid(r1, r2, normal, reach, samples=6001):
     """Centroid, along the tangent of ``normal``, of the overlap depth ``reach - gap``
     between the two frames, by quadrature over lines along the normal (shapely): the
     load-centroid rule computed without the kernel."""

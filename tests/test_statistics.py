@@ -23,11 +23,46 @@ def runs(tmp_path_factory):
     return out
 
 
-def test_disk_statistics_are_in_range(runs, tmp_path):
+def _naive_disk_flow_and_order(path, t_min, lag):
+    """The paper's formulas written out particle by particle (dicts by id, no helper of
+    the package): d_r v_r, v_dev per frame pair, xi = sqrt(-det Q) per frame."""
+    from proliferate.io import read_trajectory
+
+    traj = read_trajectory(path)
+    frames = {round(float(t), 6): f for t, f in zip(traj.time, traj.frames)}
+    drvr, vdev, xi = [], [], []
+    for t0, f0 in frames.items():
+        if t0 < t_min - 1e-9:
+            continue
+        th = f0["theta"].astype(float)
+        qxx = np.mean(2 * np.cos(th) ** 2 - 1)
+        qxy = np.mean(2 * np.cos(th) * np.sin(th))
+        xi.append(np.sqrt(qxx**2 + qxy**2))  # -det Q for the traceless symmetric Q
+        f1 = frames.get(round(t0 + lag, 6))
+        if f1 is None:
+            continue
+        later = {int(i): (float(x), float(y)) for i, x, y in zip(f1["id"], f1["x"], f1["y"])}
+        pairs = [((float(x), float(y)), later[int(i)]) for i, x, y in zip(f0["id"], f0["x"], f0["y"]) if int(i) in later]
+        g = []
+        for (x0, y0), (x1, y1) in pairs:
+            mx, my = (x0 + x1) / 2, (y0 + y1) / 2
+            g.append(((x1 - x0) * mx + (y1 - y0) * my) / (lag * (mx * mx + my * my)))
+        grad = np.mean(g)
+        dev = [np.hypot((x1 - x0) / lag - grad * (x0 + x1) / 2, (y1 - y0) / lag - grad * (y0 + y1) / 2)
+               for (x0, y0), (x1, y1) in pairs]
+        drvr.append(grad)
+        vdev.append(np.mean(dev))
+    return np.mean(drvr), np.mean(vdev), np.mean(xi)
+
+
+def test_disk_statistics_match_the_formulas_written_out(runs, tmp_path):
     paths = []
     for shape in ("rod", "ellipse"):
         ds = disk_statistics(runs[(shape, "disk")], t_min=3.5)
-        assert 0.0 <= float(ds.xi_global) <= 1.0 and float(ds.v_dev) >= 0
+        drvr, vdev, xi = _naive_disk_flow_and_order(runs[(shape, "disk")], 3.5, 0.2)
+        assert float(ds.dr_vr) == pytest.approx(drvr, rel=1e-9)
+        assert float(ds.v_dev) == pytest.approx(vdev, rel=1e-9)
+        assert float(ds.xi_global) == pytest.approx(xi, rel=1e-9)
         assert float(ds.dr_vr) == pytest.approx(0.6836 / 2, rel=0.25)  # mean field once the disk is full
         width = float(ds.angle[1] - ds.angle[0])
         assert float(ds.pair_angle_density.sum()) * width == pytest.approx(1.0)
@@ -46,7 +81,22 @@ def test_channel_statistics_and_aggregate(runs, tmp_path):
     paths = []
     for shape in ("rod", "ellipse"):
         ds = channel_statistics(runs[(shape, "channel")], t_min=3.5, band=2.0)
-        assert -1 <= float(ds.Q_yy_mean) <= 1 and float(ds.sigma_yy_mean) < 0
+        # written out: Q_yy = <2 n_y^2 - 1> and sigma = sum of virials / band area, over
+        # the particles with |y| < band, then the mean over the frames at t >= 3.5
+        from proliferate.io import read_trajectory
+
+        traj = read_trajectory(runs[(shape, "channel")])
+        q, sxx, syy = [], [], []
+        for t, f in zip(traj.time, traj.frames):
+            if t < 3.5 - 1e-9:
+                continue
+            band = np.abs(f["y"]) < 2.0
+            q.append(np.mean(2 * np.sin(f["theta"][band].astype(float)) ** 2 - 1))
+            sxx.append(f["sxx"][band].astype(float).sum() / (10.0 * 4.0))
+            syy.append(f["syy"][band].astype(float).sum() / (10.0 * 4.0))
+        assert float(ds.Q_yy_mean) == pytest.approx(np.mean(q), rel=1e-6)
+        assert float(ds.sigma_xx_mean) == pytest.approx(np.mean(sxx), rel=1e-6)
+        assert float(ds.sigma_yy_mean) == pytest.approx(np.mean(syy), rel=1e-6) and np.mean(syy) < 0
         p = str(tmp_path / f"c_{shape}.nc")
         ds.to_netcdf(p)
         paths.append(p)

@@ -144,7 +144,20 @@ def validate(cfg):
     if out["dt_max"] < out["dt_min"]:
         raise ConfigError("config keys 'dt_min'/'dt_max': dt_min exceeds dt_max")
     _check_seed_region(out)
+    _check_channel_width(out)
     return out
+
+
+def _check_channel_width(cfg):
+    """The channel's cell list needs three cells of one interaction range across."""
+    if cfg["geometry"] != "channel":
+        return
+    from .shapes import SHAPES, interaction_range
+
+    cutoff = interaction_range(SHAPES[cfg["shape"]], cfg["aspect"])
+    if cfg["channel_width"] < 3 * cutoff:
+        raise ConfigError(f"config key 'channel_width': {cfg['channel_width']:g} is too narrow; it must be at least "
+                          f"{3 * cutoff:.3g} (three interaction ranges) for {cfg['shape']}s of a_d = {cfg['aspect']:g}")
 
 
 def _check_seed_region(cfg):

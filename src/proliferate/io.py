@@ -109,6 +109,7 @@ def write_trajectory(path, time, counts, particles, frame_variables=None, attrs=
             var.long_name = long_name
             var.units = units
             var[:] = np.asarray(values, dtype=np.float64)
+        ds.title = TITLE
         ds.Conventions = "CF-1.8"
         ds.featureType = "trajectory"
         ds.trajectory_format = TRAJECTORY_FORMAT

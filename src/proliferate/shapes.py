@@ -98,6 +98,13 @@ def bounding_radius(shape, length, width, rc):
     return 0.5 * max(length, width)
 
 
+def interaction_range(shape, a_d):
+    """Largest centre distance at which two particles of a run can touch: twice the
+    bounding radius just before division (1% margin for g slightly above 1)."""
+    width, rc = run_geometry(shape, a_d)
+    return 2.0 * bounding_radius(shape, 1.01 * a_d * width, width, rc)
+
+
 def ensemble_aspect(a_d, mean_g=MEAN_GROWTH_PROGRESS):
     """a_e = (1 + <g>) a_d / 2."""
     return (1.0 + mean_g) * a_d / 2.0

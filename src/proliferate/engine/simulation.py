@@ -26,7 +26,7 @@ import numpy as np
 from .. import __version__
 from ..config import physics_json, validate
 from ..io import PARTICLE_VARIABLES, write_trajectory
-from ..shapes import ROD, SHAPES, bounding_radius, particle_length, run_geometry
+from ..shapes import ROD, SHAPES, bounding_radius, interaction_range, particle_length, run_geometry
 from . import dynamics as D
 from .rng import growth_rate
 
@@ -42,9 +42,7 @@ def model_arrays(cfg):
     a_d = cfg["aspect"]
     shape = SHAPES[cfg["shape"]]
     W, rc = run_geometry(shape, a_d)
-    # interaction range: two particles just before division (1% margin for g slightly > 1)
-    rb_max = bounding_radius(shape, 1.01 * a_d * W, W, rc)
-    cutoff = 2.0 * rb_max
+    cutoff = interaction_range(shape, a_d)
     fp = np.zeros(D.N_FLOAT)
     ip = np.zeros(D.N_INT, dtype=np.int64)
     fp[D.F_ASPECT] = a_d
@@ -69,12 +67,7 @@ def model_arrays(cfg):
     if cfg["geometry"] == "channel":
         ip[D.I_GEOMETRY] = D.GEOM_CHANNEL
         width, length = cfg["channel_width"], cfg["channel_length"]
-        nx = int(np.floor(width / cutoff))
-        if nx < 3:
-            raise SimulationError(
-                f"config key 'channel_width': {width} is too narrow; it must be at least "
-                f"{3 * cutoff:.3g} (three interaction ranges) for a_d = {a_d}"
-            )
+        nx = int(np.floor(width / cutoff))  # >= 3 (config.validate)
         fp[D.F_CELL] = width / nx
         fp[D.F_X0] = -0.5 * width
         fp[D.F_Y0] = -0.5 * length - cutoff
@@ -272,7 +265,6 @@ class Run:
             frames.append(_stack_frames(self._buffer))
         data = {key: np.concatenate([f[key] for f in frames]) for key in frames[0]}
         attrs = {
-            "title": "proliferate trajectory",
             "config": self.physics,
             "proliferate_version": __version__,
             "git_commit": _git_commit(),
