@@ -36,21 +36,22 @@ def _offset(draw, L1, L2, W):
 
 
 @st.composite
-def rod_pairs(draw):
+def _pair(draw):
+    """Two particles of one run (same a_d, any g): sizes, the second's centre, angles."""
     ad = draw(a_d)
     L1, W, R = _sizes(ad, draw(g))
     L2, _, _ = _sizes(ad, draw(g))
-    c2 = _offset(draw, L1, L2, W)
-    return (0.0, 0.0, draw(angle), L1, W, R), (c2[0], c2[1], draw(angle), L2, W, R)
+    return L1, L2, W, R, _offset(draw, L1, L2, W), draw(angle), draw(angle)
 
 
-@st.composite
-def ellipse_pairs(draw):
-    ad = draw(a_d)
-    L1, W, _ = _sizes(ad, draw(g))
-    L2, _, _ = _sizes(ad, draw(g))
-    c2 = _offset(draw, L1, L2, W)
-    return (0.0, 0.0, L1 / 2, W / 2, draw(angle)), (c2[0], c2[1], L2 / 2, W / 2, draw(angle))
+def rod_pairs():
+    return _pair().map(lambda p: ((0.0, 0.0, p[5], p[0], p[2], p[3]),
+                                  (p[4][0], p[4][1], p[6], p[1], p[2], p[3])))
+
+
+def ellipse_pairs():
+    return _pair().map(lambda p: ((0.0, 0.0, p[0] / 2, p[2] / 2, p[5]),
+                                  (p[4][0], p[4][1], p[1] / 2, p[2] / 2, p[6])))
 
 
 def _cross(a, b):
