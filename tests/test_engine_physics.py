@@ -117,12 +117,13 @@ def test_division_places_daughters_inside_the_mother(shape, a_d):
 
 @pytest.mark.parametrize("geometry", ["channel", "disk"])
 def test_particles_leaving_the_domain_are_removed_at_that_step_and_never_return(geometry):
-    """Free particles (no contacts, no growth to speak of) placed just inside the open
-    boundary and pushed out by nothing but a neighbour: each is removed at the first
-    step that ends with its centre outside, counted once, and its id never reappears."""
+    """Particles that do not grow, placed just inside the open boundary and pushed out
+    slowly (soft contacts) by an overlapping neighbour: each is removed at the first step
+    that ends with its centre outside, counted once, and its id never reappears."""
     extra = dict(channel_width=12.0, channel_length=10.0) if geometry == "channel" else dict(disk_radius=5.0)
     cfg, ip, fp = arrays_for(dict(shape="rod", aspect=2.0, geometry=geometry, growth_rate_min=1e-9,
-                                  growth_rate_max=2e-9, step_control="fixed", dt_fixed=1e-3, **extra))
+                                  growth_rate_max=2e-9, step_control="fixed", dt_fixed=1e-3, rod_stiffness=300.0,
+                                  **extra))
     W = fp[D.F_WIDTH]
     edge = 5.0
     # three pairs overlapping along the outward direction; the outer one of each pair
@@ -133,8 +134,8 @@ def test_particles_leaving_the_domain_are_removed_at_that_step_and_never_return(
         base = (np.array([-4.0 + 4.0 * k, 0.0]) if geometry == "channel" else np.zeros(2))
         side = 1.0 if k % 2 == 0 else -1.0
         e = e * (side if geometry == "channel" else 1.0)
-        outer = base + e * (edge - 0.3 * W)
-        inner = outer - e * 0.8 * W
+        outer = base + e * (edge - 0.05 * W)
+        inner = outer - e * 0.7 * W
         for p in (outer, inner):
             xs.append(p[0])
             ys.append(p[1])
@@ -143,11 +144,11 @@ def test_particles_leaving_the_domain_are_removed_at_that_step_and_never_return(
     n0 = len(xs)
     # growth axis across the push, so the push is a clean side-by-side Hertz contact
     ths = [np.arctan2(ys[i], xs[i]) + np.pi / 2 if geometry == "disk" else 0.0 for i in range(n0)]
-    st = state(xs, ys, ths, [0.5] * n0)
+    st = state(xs, ys, ths, [0.5] * n0, gammas=[1e-9] * n0)  # no growth, no division
     outer_ids = {0, 2, 4}
     seen_out = {}
     t = 0.0
-    for step in range(400):
+    for step in range(3000):
         ids_before = set(st["ids"][: st["n"]].tolist())
         x_prev, y_prev = st["x"][: st["n"]].copy(), st["y"][: st["n"]].copy()
         status, t, counters, _ = advance(st, t + 1e-3, ip, fp, t=t)
@@ -163,6 +164,7 @@ def test_particles_leaving_the_domain_are_removed_at_that_step_and_never_return(
         if len(seen_out) == 3:
             break
     assert set(seen_out) == outer_ids  # exactly the pushed-out particles
+    assert min(seen_out.values()) > 2  # a gentle push: the crossing takes several steps
     assert st["n"] == n0 - 3
 
 
@@ -257,7 +259,8 @@ def test_mobilities_match_polygon_moments():
 @pytest.mark.parametrize("shape", ["rod", "ellipse"])
 def test_hard_walls_let_no_particle_through(shape, tmp_path):
     """A walled channel filled and pressed for a while: no centre ever beyond a wall,
-    and no outline deeper into a wall than the overlap bound allows."""
+    and no outline deeper into a wall than MODEL.md's overlap criterion, 2% of W
+    (measured here: 0.26% for rods, 0.13% for ellipses)."""
     out = str(tmp_path / "walls.nc")
     Run(dict(shape=shape, aspect=2.0, geometry="channel", channel_width=8.0, channel_length=10.0,
              channel_walls=True, t_end=3.0, seed=4), out).run()
@@ -273,4 +276,4 @@ def test_hard_walls_let_no_particle_through(shape, tmp_path):
             reach = (f["length"] / 2 - rc) * c + (W / 2 - rc) * s + rc
         else:
             reach = np.sqrt((f["length"] / 2 * c) ** 2 + (W / 2 * s) ** 2)
-        assert np.all(np.abs(f["x"]) + reach - 4.0 < 0.5 * W)
+        assert np.all(np.abs(f["x"]) + reach - 4.0 < 0.02 * W)

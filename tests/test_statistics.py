@@ -244,3 +244,29 @@ def test_channel_stress_profile_is_the_force_balance_parabola(extreme_channels):
         assert c2 == pytest.approx(expect, rel=0.25), shape
         assert abs(c1) * 6.0 < 0.15 * abs(c0)  # symmetric about the centre
         assert c0 == pytest.approx(-c2 * 36.0, rel=0.25), shape  # zero at the outlets y = +-6
+
+
+def test_walled_channel_is_analysed_with_walls(tmp_path):
+    """Hard side walls: the local-velocity neighbourhoods must not reach across the
+    channel as if its sides were periodic (they once did: periodicity was read off the
+    word 'channel').  The statistics equal the sums over neighbourhoods without wrap,
+    and differ from those of a periodic reading of the same frames."""
+    from proliferate import analysis as A
+    from proliferate.io import read_trajectory
+
+    p = str(tmp_path / "walled.nc")
+    Run(dict(shape="rod", aspect=2.0, geometry="channel", channel_width=9.0, channel_length=10.0,
+             channel_walls=True, t_end=3.0, seed=4), p).run()
+    ds = local_velocity_statistics(p, t_min=2.0, lag=0.1, k=6)
+    traj = read_trajectory(p)
+
+    def sums(period):
+        total = np.zeros(len(A.local_velocity.ORDER_EDGES) - 1)
+        for k0, k1 in A.lagged_pairs(traj, 0.1, 2.0):
+            v = A.frame_velocities(traj.frames[k0], traj.frames[k1], 0.1, period_x=period)
+            total += A.order_binned_sums(*A.local_velocity_frame(v["x"], v["y"], v["vx"], v["vy"], v["theta"],
+                                                                 k=6, period_x=period))["v_perp_sq"]
+        return total
+
+    np.testing.assert_array_equal(ds["v_perp_sq_sum"].values, sums(None))
+    assert not np.array_equal(sums(None), sums(9.0))  # the walls make a difference here

@@ -12,6 +12,7 @@ import numpy as np
 import xarray as xr
 
 from . import analysis as A
+from .domains import period_x
 from .io import read_trajectory
 from .shapes import ensemble_aspect
 
@@ -55,7 +56,7 @@ def channel_statistics(path, t_min, band, profile_bins=12, lag=0.1):
     prof /= len(frames)
     grads = []
     for k0, k1 in A.lagged_pairs(traj, lag, t_min):
-        v = A.frame_velocities(traj.frames[k0], traj.frames[k1], lag, period_x=width)
+        v = A.frame_velocities(traj.frames[k0], traj.frames[k1], lag, period_x=period_x(cfg))
         grads.append(A.channel_flow(v["y0"], v["y1"], lag))
     ds = xr.Dataset(
         {
@@ -232,10 +233,9 @@ def packing_statistics(path, t_min, box=15.0):
     cfg = traj.config
     if cfg["geometry"] == "channel":
         corners = A.boxes("channel", box, channel_width=cfg["channel_width"], channel_length=cfg["channel_length"])
-        period = cfg["channel_width"]
     else:
         corners = A.boxes("disk", box, disk_radius=cfg["disk_radius"])
-        period = None
+    period = period_x(cfg)
     phis, xis = [], []
     for _t, f in _steady_frames(traj, t_min):
         areas = A.particle_areas(f["length"], cfg["shape"], cfg["aspect"])
@@ -301,7 +301,7 @@ def local_velocity_statistics(path, t_min, lag=0.1, k=20):
     """
     traj = read_trajectory(path, require_complete=True)
     cfg = traj.config
-    period = cfg["channel_width"] if cfg["geometry"] == "channel" else None
+    period = period_x(cfg)
     pairs = A.lagged_pairs(traj, lag, t_min)
     if not pairs:
         raise ValueError(f"{path}: no frames {lag} apart at or after t = {t_min}; "

@@ -61,6 +61,9 @@ MUTANTS = {
     "radial gradient divided by r, not r^2": (
         "analysis/flow.py", "(tau * r[ok] ** 2)", "(tau * r[ok])",
         ["tests/test_statistics.py::test_disk_statistics_match_the_formulas_written_out"]),
+    "walled channel analysed as periodic": (
+        "domains.py", 'if cfg["geometry"] == "channel" and not cfg["channel_walls"]:', 'if cfg["geometry"] == "channel":',
+        ["tests/test_statistics.py::test_walled_channel_is_analysed_with_walls"]),
     "no refined dip test": (
         "contacts/ellipse.py", "if not (sg * fe < -err) and abs(fe) <= err:", "if False:",
         ["tests/test_contacts_ellipse.py::test_a_small_ellipse_poking_out_of_a_large_one_is_found_in_either_order"]),

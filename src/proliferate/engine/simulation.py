@@ -25,6 +25,7 @@ import numpy as np
 
 from .. import __version__
 from ..config import physics_json, validate
+from ..domains import period_x
 from ..io import PARTICLE_VARIABLES, write_trajectory
 from ..shapes import ROD, SHAPES, bounding_radius, interaction_range, particle_length, run_geometry
 from . import dynamics as D
@@ -74,11 +75,10 @@ def model_arrays(cfg):
         ip[D.I_NX] = nx
         ip[D.I_NY] = int(np.ceil((length + 2 * cutoff) / fp[D.F_CELL]))
         fp[D.F_HALFLEN] = 0.5 * length
-        if cfg["channel_walls"]:
+        period = period_x(cfg)
+        if period is None:
             fp[D.F_WALLX] = 0.5 * width
-            fp[D.F_PERIOD] = 0.0
-        else:
-            fp[D.F_PERIOD] = width
+        fp[D.F_PERIOD] = period or 0.0
     else:
         ip[D.I_GEOMETRY] = D.GEOM_DISK
         R = cfg["disk_radius"]
