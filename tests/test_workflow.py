@@ -159,3 +159,19 @@ def test_reruns_exactly_what_a_change_affects(workdir, tmp_path):
     assert jobs.get("channel_statistics") == 1 and "simulate" not in jobs
     touch("engine/dynamics.py")
     assert planned().get("simulate") == 1
+
+
+def test_schema_agrees_with_the_parameter_table():
+    """The workflow schema retypes the grid's enums and ranges; they must be those of
+    proliferate.config (one source of truth, checked)."""
+    import yaml
+
+    from proliferate.config import PARAMETERS
+
+    schema = yaml.safe_load(open(os.path.join(ROOT, "workflow", "schemas", "config.schema.yaml")))
+    grid = schema["properties"]["grid"]["properties"]
+    assert grid["shape"]["items"]["enum"] == list(PARAMETERS["shape"].choices)
+    assert grid["geometry"]["items"]["enum"] == list(PARAMETERS["geometry"].choices)
+    assert grid["aspect"]["items"]["minimum"] == PARAMETERS["aspect"].minimum
+    assert grid["aspect"]["items"]["maximum"] == PARAMETERS["aspect"].maximum
+    assert grid["seeds"]["items"]["minimum"] == PARAMETERS["seed"].minimum

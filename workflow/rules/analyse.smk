@@ -6,11 +6,10 @@ rule channel_statistics:
         src=package_sources(ANALYSIS_SOURCES),
     params:
         analysis=analysis_params,
-    wildcard_constraints:
-        shape="rod|ellipse",
-        seed=r"\d+",
     log:
         "logs/channel_statistics/{shape}_ad{aspect}_seed{seed}.log",
+    benchmark:
+        "benchmarks/channel_statistics/{shape}_ad{aspect}_seed{seed}.tsv"
     conda:
         "../envs/proliferate.yaml"
     script:
@@ -25,6 +24,8 @@ rule aggregate_channel:
         src=package_sources(("statistics.py",)),
     log:
         "logs/aggregate_channel.log",
+    benchmark:
+        "benchmarks/aggregate_channel.tsv"
     conda:
         "../envs/proliferate.yaml"
     script:
@@ -39,11 +40,10 @@ rule disk_statistics:
         src=package_sources(ANALYSIS_SOURCES),
     params:
         analysis=analysis_params,
-    wildcard_constraints:
-        shape="rod|ellipse",
-        seed=r"\d+",
     log:
         "logs/disk_statistics/{shape}_ad{aspect}_seed{seed}.log",
+    benchmark:
+        "benchmarks/disk_statistics/{shape}_ad{aspect}_seed{seed}.tsv"
     conda:
         "../envs/proliferate.yaml"
     script:
@@ -58,6 +58,8 @@ rule aggregate_disk:
         src=package_sources(("statistics.py",)),
     log:
         "logs/aggregate_disk.log",
+    benchmark:
+        "benchmarks/aggregate_disk.tsv"
     conda:
         "../envs/proliferate.yaml"
     script:
@@ -72,6 +74,8 @@ rule aggregate_snapshots:
         src=package_sources(("statistics.py", "io.py")),
     log:
         "logs/aggregate_snapshots.log",
+    benchmark:
+        "benchmarks/aggregate_snapshots.tsv"
     conda:
         "../envs/proliferate.yaml"
     script:
@@ -86,12 +90,10 @@ rule packing_statistics:
         src=package_sources(ANALYSIS_SOURCES),
     params:
         analysis=analysis_params,
-    wildcard_constraints:
-        shape="rod|ellipse",
-        geometry="channel|disk",
-        seed=r"\d+",
     log:
         "logs/packing_statistics/{shape}_{geometry}_ad{aspect}_seed{seed}.log",
+    benchmark:
+        "benchmarks/packing_statistics/{shape}_{geometry}_ad{aspect}_seed{seed}.tsv"
     conda:
         "../envs/proliferate.yaml"
     script:
@@ -106,6 +108,8 @@ rule aggregate_packing:
         src=package_sources(("statistics.py",)),
     log:
         "logs/aggregate_packing.log",
+    benchmark:
+        "benchmarks/aggregate_packing.tsv"
     conda:
         "../envs/proliferate.yaml"
     script:
@@ -120,12 +124,10 @@ rule local_velocity_statistics:
         src=package_sources(ANALYSIS_SOURCES),
     params:
         analysis=analysis_params,
-    wildcard_constraints:
-        shape="rod|ellipse",
-        geometry="channel|disk",
-        seed=r"\d+",
     log:
         "logs/local_velocity_statistics/{shape}_{geometry}_ad{aspect}_seed{seed}.log",
+    benchmark:
+        "benchmarks/local_velocity_statistics/{shape}_{geometry}_ad{aspect}_seed{seed}.tsv"
     conda:
         "../envs/proliferate.yaml"
     script:
@@ -140,6 +142,8 @@ rule aggregate_local_velocity:
         src=package_sources(("statistics.py", "analysis")),
     log:
         "logs/aggregate_local_velocity.log",
+    benchmark:
+        "benchmarks/aggregate_local_velocity.tsv"
     conda:
         "../envs/proliferate.yaml"
     script:

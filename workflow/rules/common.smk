@@ -4,7 +4,7 @@ import sys
 
 from snakemake.utils import validate as validate_schema
 
-from proliferate.config import RUNTIME_KEYS, ConfigError, validate as validate_simulation
+from proliferate.config import PARAMETERS, RUNTIME_KEYS, ConfigError, validate as validate_simulation
 from proliferate.speed_accuracy import settings as speed_accuracy_settings
 
 
@@ -27,6 +27,15 @@ except ConfigError as err:
 for _key in ("shape", "aspect", "geometry", "seed"):
     if _key in (config.get("simulation") or {}):
         config_error(f"config 'simulation': '{_key}' is set by the grid; put it under 'grid'")
+
+
+# One set of wildcard constraints for every rule, from the parameter table: a new shape
+# or domain in proliferate.config is a valid wildcard everywhere at once.
+wildcard_constraints:
+    shape="|".join(PARAMETERS["shape"].choices),
+    geometry="|".join(PARAMETERS["geometry"].choices),
+    seed=r"\d+",
+    size=r"[0-9.]+",
 
 
 ANALYSIS_DEFAULTS = {"steady_state_from": 10.0, "centre_band": 3.0, "profile_bins": 12, "flow_lag": 0.2,
@@ -158,8 +167,10 @@ def run_config(wildcards):
 
 
 # Which parts of the package each stage runs (a module, or a subpackage folder).
-ENGINE_SOURCES = ("__init__.py", "_numba.py", "config.py", "io.py", "shapes.py", "engine",
-                  *(f"contacts/{m}.py" for m in ("__init__", "ellipse", "forces", "frames", "rounded_rect")))
+# Folders are globbed, so a new module in them is an input at once (the contact oracles,
+# adversarial.py and reference.py, come along: an edit there re-runs more than needed,
+# never less).
+ENGINE_SOURCES = ("__init__.py", "_numba.py", "config.py", "domains.py", "io.py", "shapes.py", "engine", "contacts")
 ANALYSIS_SOURCES = ENGINE_SOURCES + ("analysis", "statistics.py")
 PLOT_SOURCES = ("plots",)
 

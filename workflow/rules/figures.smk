@@ -10,6 +10,8 @@ rule fig2_channel_order_stress:
         src=package_sources(PLOT_SOURCES),
     log:
         "logs/figures/fig2.log",
+    benchmark:
+        "benchmarks/figures/fig2.tsv"
     conda:
         "../envs/proliferate.yaml"
     script:
@@ -29,6 +31,8 @@ rule fig3_disk_statistics:
         src=package_sources(PLOT_SOURCES + ("analysis",)),
     log:
         "logs/figures/fig3.log",
+    benchmark:
+        "benchmarks/figures/fig3.tsv"
     conda:
         "../envs/proliferate.yaml"
     script:
@@ -47,6 +51,8 @@ rule fig1_channel_snapshots:
         src=package_sources(PLOT_SOURCES),
     log:
         "logs/figures/fig1.log",
+    benchmark:
+        "benchmarks/figures/fig1.tsv"
     conda:
         "../envs/proliferate.yaml"
     script:
@@ -66,6 +72,8 @@ rule fig4_packing:
         src=package_sources(PLOT_SOURCES),
     log:
         "logs/figures/fig4.log",
+    benchmark:
+        "benchmarks/figures/fig4.tsv"
     conda:
         "../envs/proliferate.yaml"
     script:
@@ -84,6 +92,8 @@ rule fig5_local_velocity:
         src=package_sources(PLOT_SOURCES),
     log:
         "logs/figures/fig5.log",
+    benchmark:
+        "benchmarks/figures/fig5.tsv"
     conda:
         "../envs/proliferate.yaml"
     script:
@@ -101,6 +111,8 @@ rule animation:
         fps=ANIMATION["fps"],
     log:
         "logs/animation/{run}.log",
+    benchmark:
+        "benchmarks/animation/{run}.tsv"
     conda:
         "../envs/proliferate.yaml"
     script:

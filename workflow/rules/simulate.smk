@@ -7,6 +7,8 @@ rule compile_kernels:
         package_sources(ENGINE_SOURCES),
     log:
         "logs/compile_kernels.log",
+    benchmark:
+        "benchmarks/compile_kernels.tsv"
     conda:
         "../envs/proliferate.yaml"
     script:
@@ -21,10 +23,6 @@ rule simulate:
         compiled="results/.kernels_compiled",
     params:
         cfg=run_config,
-    wildcard_constraints:
-        shape="rod|ellipse",
-        geometry="channel|disk",
-        seed=r"\d+",
     threads: 1
     log:
         "logs/simulate/{shape}_{geometry}_ad{aspect}_seed{seed}.log",

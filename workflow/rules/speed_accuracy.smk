@@ -14,8 +14,6 @@ rule sa_integrators:
         compiled="results/.kernels_compiled",
     params:
         study=lambda wc: SA["integrators"],
-    wildcard_constraints:
-        shape="rod|ellipse",
     threads: 1
     log:
         "logs/speed_accuracy/integrators_{shape}.log",
@@ -37,6 +35,8 @@ rule sa_contacts:
     threads: 1
     log:
         "logs/speed_accuracy/contacts.log",
+    benchmark:
+        "benchmarks/speed_accuracy/contacts.tsv"
     conda:
         "../envs/proliferate.yaml"
     script:
@@ -54,6 +54,8 @@ rule sa_scaling:
     threads: workflow.cores
     log:
         "logs/speed_accuracy/scaling.log",
+    benchmark:
+        "benchmarks/speed_accuracy/scaling.tsv"
     conda:
         "../envs/proliferate.yaml"
     script:
@@ -68,10 +70,6 @@ rule sa_scene_simulate:
         compiled="results/.kernels_compiled",
     params:
         cfg=sa_scene_config,
-    wildcard_constraints:
-        shape="rod|ellipse",
-        geometry="channel|disk",
-        size=r"[0-9.]+",
     threads: 1
     log:
         "logs/speed_accuracy/scene_{shape}_{geometry}{size}.log",
@@ -91,12 +89,10 @@ rule sa_scene_statistics:
         src=package_sources(ANALYSIS_SOURCES + ("speed_accuracy",)),
     params:
         study=SA["scene"],
-    wildcard_constraints:
-        shape="rod|ellipse",
-        geometry="channel|disk",
-        size=r"[0-9.]+",
     log:
         "logs/speed_accuracy/scene_stats_{shape}_{geometry}{size}.log",
+    benchmark:
+        "benchmarks/speed_accuracy/scene_stats_{shape}_{geometry}{size}.tsv"
     conda:
         "../envs/proliferate.yaml"
     script:
@@ -111,6 +107,8 @@ rule sa_scene:
         src=package_sources(("speed_accuracy",)),
     log:
         "logs/speed_accuracy/scene.log",
+    benchmark:
+        "benchmarks/speed_accuracy/scene.tsv"
     conda:
         "../envs/proliferate.yaml"
     script:
@@ -132,6 +130,8 @@ rule sa_figures:
         src=package_sources(PLOT_SOURCES + ("speed_accuracy",)),
     log:
         "logs/speed_accuracy/figures.log",
+    benchmark:
+        "benchmarks/speed_accuracy/figures.tsv"
     conda:
         "../envs/proliferate.yaml"
     script:

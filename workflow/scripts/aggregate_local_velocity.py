@@ -1,4 +1,8 @@
 """Thin adapter: pool the local-velocity statistics of the grid."""
+import sys
+
+sys.stderr = open(snakemake.log[0], "w")  # errors and warnings go to the rule's log
+
 from proliferate.statistics import aggregate_local_velocity
 from proliferate.io import write_dataset
 

@@ -1,4 +1,8 @@
 """Thin adapter: pool the packing statistics of the grid."""
+import sys
+
+sys.stderr = open(snakemake.log[0], "w")  # errors and warnings go to the rule's log
+
 from proliferate.statistics import aggregate_packing
 from proliferate.io import write_dataset
 

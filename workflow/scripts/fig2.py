@@ -1,4 +1,8 @@
 """Thin adapter: Figure 2 from the channel aggregate."""
+import sys
+
+sys.stderr = open(snakemake.log[0], "w")  # errors and warnings go to the rule's log
+
 import os
 
 from proliferate.plots import figure2

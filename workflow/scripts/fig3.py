@@ -1,4 +1,8 @@
 """Thin adapter: Figure 3 from the disk and snapshot aggregates."""
+import sys
+
+sys.stderr = open(snakemake.log[0], "w")  # errors and warnings go to the rule's log
+
 import os
 
 from proliferate.plots import figure3

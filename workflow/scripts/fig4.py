@@ -1,4 +1,8 @@
 """Thin adapter: Figure 4 from the packing and channel aggregates."""
+import sys
+
+sys.stderr = open(snakemake.log[0], "w")  # errors and warnings go to the rule's log
+
 import os
 
 from proliferate.plots import figure4

@@ -1,4 +1,8 @@
 """Thin adapter: Figure 5 from the local-velocity aggregate."""
+import sys
+
+sys.stderr = open(snakemake.log[0], "w")  # errors and warnings go to the rule's log
+
 import os
 
 from proliferate.plots import figure5

@@ -1,4 +1,8 @@
 """Thin adapter: ellipse solvers, failure rate against time per pair."""
+import sys
+
+sys.stderr = open(snakemake.log[0], "w")  # errors and warnings go to the rule's log
+
 from proliferate.speed_accuracy.contacts import contact_study
 from proliferate.io import write_dataset
 

@@ -1,4 +1,8 @@
 """Thin adapter: the speed/accuracy charts."""
+import sys
+
+sys.stderr = open(snakemake.log[0], "w")  # errors and warnings go to the rule's log
+
 from proliferate.speed_accuracy import plots
 
 stems = {name: path[: -len(".png")] for name, path in zip(("integrators", "stiffness", "contacts", "scaling", "scene"),

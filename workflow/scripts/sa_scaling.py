@@ -1,4 +1,8 @@
 """Thin adapter: cost per particle-step against N."""
+import sys
+
+sys.stderr = open(snakemake.log[0], "w")  # errors and warnings go to the rule's log
+
 import os
 
 os.environ["NUMBA_NUM_THREADS"] = str(snakemake.threads)  # before numba is imported
