@@ -139,7 +139,8 @@ def test_cli_rejects_bad_values_with_exit_code_2(tmp_path):
 
 
 def test_too_narrow_channel_is_refused():
-    with pytest.raises(SimulationError, match="channel_width"):
+    """A config error (exit 2 from the CLI, before the workflow starts any job)."""
+    with pytest.raises(ConfigError, match="'channel_width': 6 is too narrow"):
         Run(dict(shape="rod", aspect=8.0, geometry="channel", channel_width=6.0), "unused.nc")
 
 
