@@ -114,3 +114,12 @@ def test_workflow_config_errors_exit_2_before_any_job(tmp_path, text, message):
     r = _dry(tmp_path, text)
     assert r.returncode == 2, r.stderr[-2000:]
     assert message in r.stderr and "Traceback" not in r.stderr
+
+
+def test_domain_smaller_than_a_packing_box_warns_and_adds_nothing(good, caplog):
+    from proliferate.statistics import packing_statistics
+
+    with caplog.at_level("WARNING", logger="proliferate"):
+        ds = packing_statistics(good, t_min=0.0)
+    assert ds.attrs["n_boxes"] == 0 and int(ds["count"].sum()) == 0
+    assert "no 15 x 15 packing box fits in the domain" in caplog.text

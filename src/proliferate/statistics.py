@@ -235,6 +235,9 @@ def packing_statistics(path, t_min, box=15.0):
         corners = A.boxes("channel", box, channel_width=cfg["channel_width"], channel_length=cfg["channel_length"])
     else:
         corners = A.boxes("disk", box, disk_radius=cfg["disk_radius"])
+    if len(corners) == 0:
+        log.warning("%s: no %g x %g packing box fits in the domain; the run adds no packing samples "
+                    "(Figure 4 needs channels and disks of at least that size)", path, box, box)
     period = period_x(cfg)
     phis, xis = [], []
     for _t, f in _steady_frames(traj, t_min):
