@@ -4,7 +4,7 @@ import numpy as np
 
 from proliferate.config import validate
 from proliferate.engine import dynamics as D
-from proliferate.engine.simulation import model_arrays
+from proliferate.engine.engine import model_arrays
 
 
 def arrays_for(cfg):

@@ -78,7 +78,7 @@ def test_checkpoint_of_another_config_is_refused(tmp_path):
     run = Run(dict(SMALL, t_end=0.5), out)
     run.run()
     os.makedirs(out + ".parts")
-    st = __import__("proliferate.engine.simulation", fromlist=["initial_state"]).initial_state(run.cfg)
+    st = __import__("proliferate.engine", fromlist=["initial_state"]).initial_state(run.cfg)
     run._checkpoint(st, 0)
     other = Run(dict(SMALL, t_end=0.5, seed=9), out)
     with pytest.raises(SimulationError, match="different configuration"):

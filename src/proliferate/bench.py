@@ -15,7 +15,7 @@ import numpy as np
 
 from .config import validate
 from .engine import dynamics as D
-from .engine.simulation import model_arrays
+from .engine.engine import model_arrays
 from .shapes import ROD, SHAPES, area, particle_length, run_geometry, width_from_aspect
 
 

@@ -1,6 +1,8 @@
 """The simulator: numba dynamics (``dynamics``), cell lists (``neighbours``),
-counter-based randomness (``rng``) and the run driver (``simulation``)."""
+counter-based randomness (``rng``), the engine that steps a state (``engine``) and the
+run driver that persists it (``simulation``)."""
 
-from .simulation import Run, SimulationError, simulate
+from .engine import Engine, SimulationError, State, initial_state
+from .simulation import Run, simulate
 
-__all__ = ["Run", "SimulationError", "simulate"]
+__all__ = ["Engine", "Run", "SimulationError", "State", "initial_state", "simulate"]

@@ -10,7 +10,6 @@ stopped by the engine's own checks and recorded with its message, never as a num
 """
 
 import logging
-import os
 import time
 
 import numpy as np
@@ -19,26 +18,26 @@ import xarray as xr
 from .. import analysis as A
 from ..config import validate
 from ..engine import dynamics as D
-from ..engine.simulation import Run, initial_state
+from ..engine import Engine, initial_state
 from ..shapes import particle_length
 
 OBSERVABLES = ("Q_yy", "stress_anisotropy", "packing_fraction", "max_overlap")
 log = logging.getLogger("proliferate")
 
 
-def _advance_to(run, st, t_target):
+def _advance_to(engine, st, t_target):
     """Advance ``st`` in place to ``t_target``; returns (status, message, steps)."""
-    steps0 = int(run.counters[D.C_STEPS])
-    status, i, j, val, _work = run.advance_state(st, t_target)
-    msg = "" if status == D.OK else run.error_message(status, st, i, j, val)
-    return status, msg, int(run.counters[D.C_STEPS]) - steps0
+    steps0 = engine.steps
+    status, i, j, val, _work = engine.advance(st, t_target)
+    msg = "" if status == D.OK else engine.error_message(status, st, i, j, val)
+    return status, msg, engine.steps - steps0
 
 
 def colony_state(cfg, t_start):
     """The colony of ``cfg`` at ``t_start`` (grown with cfg's own stepping)."""
-    run = Run(validate(cfg), os.devnull)
-    st = initial_state(run.cfg)
-    status, msg, _ = _advance_to(run, st, t_start)
+    engine = Engine(cfg)
+    st = initial_state(engine.cfg)
+    status, msg, _ = _advance_to(engine, st, t_start)
     if status != D.OK:
         raise RuntimeError(f"preparing the study's colony failed: {msg}")
     return st
@@ -50,23 +49,22 @@ def evolve(cfg, st0, duration):
     Returns ``(state, seconds, steps, message)``; ``message`` is empty unless the
     engine stopped the run. A short warm-up run first keeps compilation out of the time.
     """
-    run = Run(validate(cfg), os.devnull)
-    _advance_to(run, st0.copy(), st0.t + min(duration, 2 * run.cfg["dt_fixed"], 1e-3))
-    run.counters[:] = 0
+    engine = Engine(cfg)
+    _advance_to(engine, st0.copy(), st0.t + min(duration, 2 * engine.cfg["dt_fixed"], 1e-3))
+    engine.counters[:] = 0
     st = st0.copy()
     t0 = time.perf_counter()
-    status, msg, steps = _advance_to(run, st, st0.t + duration)
+    status, msg, steps = _advance_to(engine, st, st0.t + duration)
     return st, time.perf_counter() - t0, steps, msg
 
 
 def observables(cfg, st, band):
     """End-state observables in the channel's central band |y| < band."""
-    c = validate(cfg)
-    run = Run(c, os.devnull)
-    n = st.n
-    x, y, th, g = (np.ascontiguousarray(a[:n]) for a in (st.x, st.y, st.theta, st.g))
-    W = run.fp[D.F_WIDTH]
-    sxx, syy, sxy = D.snapshot_virial(n, run.ip, run.fp, x, y, th, g)
+    engine = Engine(cfg)
+    c = engine.cfg
+    x, y, th, g = (st.live(f) for f in ("x", "y", "theta", "g"))
+    W = engine.width
+    sxx, syy, sxy = engine.virial(st)
     s = A.channel_centre_stress(y, sxx, syy, sxy, c["channel_width"], band)
     length = particle_length(g, c["aspect"], W)
     areas = A.particle_areas(length, c["shape"], c["aspect"])
@@ -74,7 +72,7 @@ def observables(cfg, st, band):
     return {"Q_yy": A.channel_order(y, th, band),
             "stress_anisotropy": float(s[0] / s[1]),
             "packing_fraction": float(areas[inside].sum() / (c["channel_width"] * 2 * band)),
-            "max_overlap": float(D.largest_contact(n, run.ip, run.fp, x, y, th, g)) / W}
+            "max_overlap": engine.largest_contact(st) / W}
 
 
 def method_label(m):

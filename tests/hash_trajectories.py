@@ -1,0 +1,58 @@
+"""Fingerprints of a small grid of trajectories, to prove a change keeps results.
+
+Run: python tests/hash_trajectories.py OUTDIR   (a minute or two on 2 cores)
+Simulates both shapes in every domain (periodic channel, walled channel, disk) and in
+the CI config's channel and disk, then prints one line per run: the sha256 of every
+variable's bytes and of the attributes that carry results (config, counters), leaving
+out provenance (git commit, versions), which changes with every commit by design.
+Equal lines before and after a change: the trajectories are byte-identical in all but
+provenance.
+"""
+
+import hashlib
+import os
+import sys
+
+import netCDF4
+import numpy as np
+
+PROVENANCE = {"git_commit", "proliferate_version", "numpy_version", "numba_version"}
+
+GRID = {
+    f"{shape}_{name}": dict(shape=shape, aspect=aspect, geometry=geometry, t_end=t_end, seed=3, **domain)
+    for shape in ("rod", "ellipse")
+    for name, aspect, geometry, t_end, domain in (
+        ("channel", 0.75, "channel", 3.0, dict(channel_width=12.0, channel_length=12.0)),
+        ("walled", 3.0, "channel", 3.0, dict(channel_width=12.0, channel_length=12.0, channel_walls=True)),
+        ("disk", 4.0, "disk", 3.0, dict(disk_radius=6.0)),
+        ("test_yaml_channel", 1.0, "channel", 1.5, dict(channel_width=12.0, channel_length=12.0)),
+        ("test_yaml_disk", 3.0, "disk", 1.5, dict(disk_radius=6.0)),
+    )
+}
+
+
+def fingerprint(path):
+    h = hashlib.sha256()
+    with netCDF4.Dataset(path) as ds:
+        for name in sorted(ds.variables):
+            h.update(name.encode())
+            h.update(np.ascontiguousarray(ds[name][:].filled()).tobytes())
+        for key in sorted(set(ds.ncattrs()) - PROVENANCE):
+            h.update(f"{key}={ds.getncattr(key)}".encode())
+    return h.hexdigest()[:20]
+
+
+def main(outdir):
+    from proliferate.engine import simulate
+
+    os.makedirs(outdir, exist_ok=True)
+    for name, cfg in GRID.items():
+        path = os.path.join(outdir, f"{name}.nc")
+        if os.path.exists(path):
+            os.remove(path)
+        simulate(dict(cfg, progress_interval=1e9), path)
+        print(f"{name} {fingerprint(path)}", flush=True)
+
+
+if __name__ == "__main__":
+    main(sys.argv[1])
