@@ -8,6 +8,10 @@ jobs: 200
 latency-wait: 60
 retries: 1
 rerun-triggers: [mtime, params, input, code]
+# a job killed with snakemake (node lost, SIGKILL) may leave an output marked
+# incomplete: rerun it, so that the same command recovers (simulations resume from
+# their checkpoints)
+rerun-incomplete: true
 printshellcmds: true
 # Without accounting, the plugin's default status command (sacct) fails quietly and the
 # workflow waits forever; squeue needs MinJobAge >= 120 s in slurm.conf.
