@@ -26,6 +26,28 @@ def test_lambda_constant_is_what_the_division_law_implies():
     assert brentq(f, 0.1, 2.0) == pytest.approx(LAMBDA, abs=5e-5)
 
 
+@pytest.mark.parametrize("lo,hi,mean_g", [(0.75, 1.25, 0.4414), (0.75, 0.8, 0.4427), (0.5, 1.5, None)])
+def test_growth_law_from_the_configured_bounds(lo, hi, mean_g):
+    """Lambda and <g> from the rate bounds, against a direct 2D quadrature of the
+    steady age distribution (weight exp(-Lambda g / gamma) / gamma), and against the
+    values the paper and MODEL.md quote for [3/4, 5/4] and [3/4, 4/5]."""
+    from scipy.integrate import dblquad, quad
+    from scipy.optimize import brentq
+
+    from proliferate.growth import mean_growth_progress, population_growth_rate
+
+    lam = brentq(lambda L: 2 * quad(lambda gm: np.exp(-L / gm), lo, hi)[0] / (hi - lo) - 1, 0.01, 5)
+    assert population_growth_rate(lo, hi) == pytest.approx(lam, rel=1e-9)
+    w = lambda g, gm: np.exp(-lam * g / gm) / gm
+    num = dblquad(lambda g, gm: g * w(g, gm), lo, hi, 0, 1)[0]
+    den = dblquad(w, lo, hi, 0, 1)[0]
+    assert mean_growth_progress(lo, hi) == pytest.approx(num / den, rel=1e-8)
+    if mean_g is not None:
+        assert mean_growth_progress(lo, hi) == pytest.approx(mean_g, abs=5e-5)
+    if (lo, hi) == (0.75, 1.25):
+        assert population_growth_rate(lo, hi) == pytest.approx(LAMBDA, abs=5e-5)
+
+
 def test_counter_based_growth_rates():
     rates = np.array([growth_rate(7, i, 0.75, 1.25) for i in range(20000)])
     assert rates.min() >= 0.75 and rates.max() < 1.25

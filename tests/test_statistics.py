@@ -170,7 +170,8 @@ def test_local_velocity_statistics_pool_runs_and_make_figure5(runs, tmp_path):
     total = sum(float(xr.load_dataset(p)["n"].sum()) for p in paths if "rod" in p)
     assert float(agg["n_samples"].sel(shape="rod", subset="top1").squeeze()) == pytest.approx(0.01 * total)
     np.testing.assert_allclose(agg["velocity_ratio"], np.sqrt(agg["v_par_sq"] / agg["v_perp_sq"]))
-    assert float(agg["a_e"].squeeze()) == pytest.approx((1 + 0.4414) * 2.0 / 2)
+    # a_e from the runs' own growth-rate bounds ([3/4, 5/4]: <g> = 0.4414, the paper's)
+    assert float(agg["a_e"].squeeze()) == pytest.approx((1 + 0.4414) * 2.0 / 2, abs=1e-4)
     nc = str(tmp_path / "lv.nc")
     agg.to_netcdf(nc)
     files = figure5(nc, str(tmp_path / "fig5"))
@@ -270,3 +271,20 @@ def test_walled_channel_is_analysed_with_walls(tmp_path):
 
     np.testing.assert_array_equal(ds["v_perp_sq_sum"].values, sums(None))
     assert not np.array_equal(sums(None), sums(9.0))  # the walls make a difference here
+
+
+def test_runs_of_different_growth_laws_are_not_pooled(runs, tmp_path):
+    """a_e comes from <g> of the growth-rate bounds; runs that disagree on it cannot be
+    pooled into one a_e, and the aggregate says so instead of picking one."""
+    paths = []
+    for k, g in enumerate((None, 0.4427)):
+        ds = local_velocity_statistics(runs[("rod", "disk")], t_min=3.5, lag=0.1, k=6)
+        if g is not None:
+            ds.attrs["mean_growth_progress"] = g
+            ds.attrs["seed"] = 99
+        p = str(tmp_path / f"lv{k}.nc")
+        ds.to_netcdf(p)
+        paths.append(p)
+    assert float(xr.load_dataset(paths[0]).attrs["mean_growth_progress"]) == pytest.approx(0.4414, abs=1e-4)
+    with pytest.raises(ValueError, match="disagree on mean_growth_progress"):
+        aggregate_local_velocity(paths)

@@ -16,10 +16,6 @@ ROD = 0
 ELLIPSE = 1
 SHAPES = {"rod": ROD, "ellipse": ELLIPSE}
 
-# Population mean of the growth progress for gamma ~ U[3/4, 5/4] (Isensee et al. 2022)
-MEAN_GROWTH_PROGRESS = 0.4414
-
-
 @jit()
 def width_from_aspect(a_d):
     """Fixed width W: a newborn rod of division aspect a_d has area 1."""
@@ -105,6 +101,7 @@ def interaction_range(shape, a_d):
     return 2.0 * bounding_radius(shape, 1.01 * a_d * width, width, rc)
 
 
-def ensemble_aspect(a_d, mean_g=MEAN_GROWTH_PROGRESS):
-    """a_e = (1 + <g>) a_d / 2."""
+def ensemble_aspect(a_d, mean_g):
+    """a_e = (1 + <g>) a_d / 2, with <g> from the run's growth-rate bounds
+    (``growth.mean_growth_progress``)."""
     return (1.0 + mean_g) * a_d / 2.0

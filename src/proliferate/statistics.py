@@ -14,6 +14,7 @@ import xarray as xr
 from . import analysis as A
 from .domains import period_x
 from .io import read_trajectory
+from .growth import mean_growth_progress
 from .shapes import ensemble_aspect
 
 log = logging.getLogger("proliferate")
@@ -72,7 +73,7 @@ def channel_statistics(path, t_min, band, profile_bins=12, lag=0.1):
         ds[f"{name}_mean"] = ((), float(np.mean(ds[f"{name}_t"])), {"long_name": f"time mean of {name}", "units": "1"})
         ds[f"{name}_std"] = ((), float(np.std(ds[f"{name}_t"])), {"long_name": f"standard deviation over time of {name}", "units": "1"})
     ds["dvy_dy_mean"] = ((), float(np.mean(grads)) if grads else np.nan,
-                         {"long_name": "mean d v_y / d y (mean field: Lambda = 0.6836)", "units": "1"})
+                         {"long_name": "mean d v_y / d y (mean field: Lambda, 0.6836 for rates on [3/4, 5/4])", "units": "1"})
     ds.attrs.update(shape=cfg["shape"], aspect=float(cfg["aspect"]), seed=int(cfg["seed"]),
                     steady_state_from=float(t_min), centre_band=float(band), source_config=json.dumps(cfg, sort_keys=True))
     return ds
@@ -339,8 +340,19 @@ def local_velocity_statistics(path, t_min, lag=0.1, k=20):
         coords={"local_order": ("local_order", 0.5 * (edges[1:] + edges[:-1]), {**u, "long_name": "local scalar order"})},
     )
     ds.attrs.update(shape=cfg["shape"], aspect=float(cfg["aspect"]), seed=int(cfg["seed"]), geometry=cfg["geometry"],
-                    steady_state_from=float(t_min), lag=float(lag), k=int(k))
+                    steady_state_from=float(t_min), lag=float(lag), k=int(k),
+                    mean_growth_progress=mean_growth_progress(cfg["growth_rate_min"], cfg["growth_rate_max"]))
     return ds
+
+
+def _common_attr(paths, name):
+    """An attribute every per-run file must share (pooling runs of different growth
+    laws would be silently wrong)."""
+    values = {float(xr.load_dataset(p).attrs[name]) for p in paths}
+    if len(values) != 1:
+        raise ValueError(f"the runs pooled here disagree on {name} ({sorted(values)}): "
+                         "they were simulated with different growth-rate bounds")
+    return values.pop()
 
 
 def aggregate_local_velocity(paths, low=0.10, top=0.01):
@@ -348,6 +360,7 @@ def aggregate_local_velocity(paths, low=0.10, top=0.01):
     ``v_par_sq``, ``v_perp_sq``, ``local_order``, ``velocity_ratio``, ``viscous_flux`` and
     ``n_samples`` over ``subset`` = (low10, top1), ``a_e`` over a_d, and the sketch
     neighbourhoods per geometry and seed."""
+    mean_g = _common_attr(paths, "mean_growth_progress")
     ds = aggregate_runs(paths, by_geometry=True)
     summed = {key: ds[f"{key}_sum" if key != "n" else "n"].sum(("geometry", "seed"), skipna=True)
               for key in ("n", "v_par_sq", "v_perp_sq", "order")}
@@ -359,7 +372,7 @@ def aggregate_local_velocity(paths, low=0.10, top=0.01):
             sums = {key: summed[key].sel(shape=shape, a_d=a_d).values for key in summed}
             if sums["n"].sum() <= 0:
                 continue
-            stats = A.binned_tail_statistics(sums, ensemble_aspect(float(a_d)), low=low, top=top)
+            stats = A.binned_tail_statistics(sums, ensemble_aspect(float(a_d), mean_g), low=low, top=top)
             for s, subset in enumerate(subsets):
                 for name in names:
                     out[name][i, j, s] = stats[subset][name]
@@ -373,7 +386,8 @@ def aggregate_local_velocity(paths, low=0.10, top=0.01):
         coords={"shape": ds.shape.values, "a_d": ds.a_d.values,
                 "subset": ("subset", list(subsets), {"long_name": f"lowest {low:.0%} / top {top:.0%} in local order"})},
     )
-    agg["a_e"] = ("a_d", ensemble_aspect(ds.a_d.values), {"units": "1", "long_name": "ensemble aspect (1 + <g>) a_d / 2"})
+    agg["a_e"] = ("a_d", ensemble_aspect(ds.a_d.values, mean_g),
+                  {"units": "1", "long_name": f"ensemble aspect (1 + <g>) a_d / 2, <g> = {mean_g:.4f} from the growth-rate bounds"})
     for key in ("x", "y", "vx", "vy", "theta", "length", "local_order", "width", "corner_radius"):
         agg[f"sketch_{key}"] = ds[f"sketch_{key}"]
     agg.attrs.update(ds.attrs)

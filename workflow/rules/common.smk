@@ -171,7 +171,7 @@ def run_config(wildcards):
 # adversarial.py and reference.py, come along: an edit there re-runs more than needed,
 # never less).
 ENGINE_SOURCES = ("__init__.py", "_numba.py", "config.py", "domains.py", "io.py", "shapes.py", "engine", "contacts")
-ANALYSIS_SOURCES = ENGINE_SOURCES + ("analysis", "statistics.py")
+ANALYSIS_SOURCES = ENGINE_SOURCES + ("analysis", "growth.py", "statistics.py")
 PLOT_SOURCES = ("plots",)
 
 
