@@ -5,7 +5,8 @@
 # on one core; 2 shapes x 15 a_d x 2 geometries x 5 seeds = 300 runs.
 grid:
   shape: [rod, ellipse]
-  aspect: [0.25, 0.33, 0.5, 0.67, 0.8, 1.0, 1.25, 1.5, 2.0, 2.5, 3.0, 4.0, 5.0, 6.0, 8.0]
+  # 1/3 and 2/3 to float precision: the reciprocals of 3 and 1.5 that the paper compares
+  aspect: [0.25, 0.3333333333333333, 0.5, 0.6666666666666666, 0.8, 1.0, 1.25, 1.5, 2.0, 2.5, 3.0, 4.0, 5.0, 6.0, 8.0]
   geometry: [channel, disk]
   seeds: [0, 1, 2, 3, 4]
 simulation:

@@ -119,6 +119,18 @@ def test_float_spellings_name_the_same_run(workdir, tmp_path):
     assert _jobs(r.stdout)["simulate"] == 2
 
 
+def test_run_names_keep_a_d_exactly(workdir, tmp_path):
+    """4/3 and 1.33333 are two runs with two names (6 digits once made them one), and the
+    name of 4/3 reads back as exactly 4/3."""
+    a = tmp_path / "a.yaml"
+    a.write_text(f"grid: {{shape: [rod], aspect: [{4 / 3!r}, 1.33333], geometry: [disk], seeds: [0]}}\n")
+    r = _dry(workdir, "--configfile", str(a))
+    assert r.returncode == 0, r.stderr
+    assert _jobs(r.stdout)["simulate"] == 2
+    assert f"rod_disk_ad{4 / 3!r}_seed0.nc" in r.stdout and "rod_disk_ad1.33333_seed0.nc" in r.stdout
+    assert float(repr(4 / 3)) == 4 / 3
+
+
 TINY = """grid: {{shape: [rod], aspect: [{aspects}], geometry: [channel], seeds: [0]}}
 simulation: {{t_end: {t_end}, channel_width: 10.0, channel_length: 10.0}}
 analysis: {{steady_state_from: 0.5, centre_band: {band}, local_velocity_neighbours: 3}}

@@ -44,7 +44,7 @@ PARAMETERS = {
     "growth_rate_max": P(1.25, float, "upper bound of the uniform growth-rate distribution (paper prints 4/5; 5/4 reproduces <g> = 0.4414)", "<gamma>", minimum=0.0, exclusive_minimum=True),
     "division_angle_noise": P(0.0, float, "standard deviation of the daughters' angle kick at division", "rad", minimum=0.0, ours=True),
     "n_initial": P(4, int, "number of randomly oriented particles at t = 0", minimum=1, maximum=1000, ours=True),
-    "seed_radius": P(3.0, float, "initial particles are placed in a disk of this radius at the centre", "W_birth", minimum=0.0, exclusive_minimum=True, ours=True),
+    "seed_radius": P(3.0, float, "initial particles are placed in a disk of this radius at the centre (a length, not a multiple of W)", "1", minimum=0.0, exclusive_minimum=True, ours=True),
     # domains
     "channel_width": P(20.0, float, "channel width across (x), periodic unless channel_walls", minimum=0.0, exclusive_minimum=True),
     "channel_length": P(30.0, float, "channel length along y; particles leaving |y| > length/2 are removed", minimum=0.0, exclusive_minimum=True),
@@ -58,7 +58,7 @@ PARAMETERS = {
     # time stepping
     "integrator": P("euler", str, "explicit Euler, or Heun (second order, two force evaluations per step)", choices=("euler", "heun"), ours=True),
     "step_control": P("adaptive", str, "adaptive: dt = clamp(dx_max / v_max, dt_min, dt_max); fixed: dt = dt_fixed", choices=("adaptive", "fixed"), ours=True),
-    "dx_max": P(0.005, float, "adaptive step: largest displacement of any outline point per step", "W_birth", minimum=0.0, exclusive_minimum=True, ours=True),
+    "dx_max": P(0.005, float, "adaptive step: largest displacement of any outline point per step (a length, not a multiple of W)", "1", minimum=0.0, exclusive_minimum=True, ours=True),
     "dt_min": P(1e-7, float, "adaptive step: smallest allowed step; needing a smaller one stops the run", "1/<gamma>", minimum=0.0, exclusive_minimum=True, ours=True),
     "dt_max": P(5e-3, float, "adaptive step: largest step", "1/<gamma>", minimum=0.0, exclusive_minimum=True, ours=True),
     "dt_fixed": P(1e-4, float, "fixed step size", "1/<gamma>", minimum=0.0, exclusive_minimum=True, ours=True),

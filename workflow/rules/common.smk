@@ -51,8 +51,13 @@ def analysis_params(wildcards=None):
 
 
 def fmt(value):
-    """One spelling per number in paths: 1, 1.0 and 1.00 all become '1'."""
-    return f"{float(value):g}"
+    """One spelling per number in paths: 1, 1.0 and 1.00 all become '1'; the short form
+    only when it reads back as the same float, else every digit (4/3 is
+    '1.3333333333333333', never '1.33333'), so two values never share a run and the
+    value parsed back from a name is exactly the configured one."""
+    v = float(value)
+    short = f"{v:g}"
+    return short if float(short) == v else repr(v)
 
 
 def run_name(shape, geometry, aspect, seed):
