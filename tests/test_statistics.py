@@ -156,9 +156,16 @@ def test_local_velocity_statistics_pool_runs_and_make_figure5(runs, tmp_path):
     paths = []
     for (shape, geometry), traj in sorted(runs.items()):
         ds = local_velocity_statistics(traj, t_min=3.5, lag=0.1, k=6)
-        assert 0 < float(ds["n"].sum()) and ds.sizes["member"] == 7
-        assert np.all(ds["v_par_sq_sum"] >= 0) and np.all(ds["order_sum"] <= ds["n"] + 1e-9)
-        assert ds.attrs["geometry"] == geometry
+        assert ds.sizes["member"] == 7 and ds.attrs["geometry"] == geometry
+        # one sample per particle present in both frames of each pair 0.1 apart (ids
+        # matched here from the raw frames)
+        from proliferate.io import read_trajectory
+
+        t = read_trajectory(traj)
+        frames = {round(float(tt), 6): f for tt, f in zip(t.time, t.frames)}
+        matched = sum(len(np.intersect1d(f["id"], frames[round(t0 + 0.1, 6)]["id"]))
+                      for t0, f in frames.items() if t0 >= 3.5 - 1e-9 and round(t0 + 0.1, 6) in frames)
+        assert float(ds["n"].sum()) == matched > 0
         p = str(tmp_path / f"lv_{shape}_{geometry}.nc")
         ds.to_netcdf(p)
         paths.append(p)
@@ -200,7 +207,21 @@ def test_packing_statistics_pool_over_geometries(tmp_path):
     ds = packing_statistics(p, t_min=0.0)
     assert ds.attrs["n_outside_histogram"] == 0
     assert ds.attrs["n_boxes"] == int(ds["count"].sum()) == int(ds["n"].sum())
-    assert ds.attrs["n_boxes"] <= 4 * 5 and np.all(ds["sample_phi"].values[: ds.attrs["n_boxes"]] > 0)
+    # written out: the four 15 x 15 boxes of each frame, area of the particles centred
+    # in a box over 225 (ellipse areas pi L W / 4), boxes with no particle left out
+    from proliferate.io import read_trajectory
+
+    traj = read_trajectory(p)
+    W = np.sqrt(2 / 2.0)
+    phis = []
+    for f in traj.frames:
+        for x0 in (-15.0, 0.0):
+            for y0 in (-15.0, 0.0):
+                inside = (f["x"] >= x0) & (f["x"] < x0 + 15) & (f["y"] >= y0) & (f["y"] < y0 + 15)
+                if inside.any():
+                    phis.append(np.sum(np.pi * f["length"][inside].astype(float) * W / 4) / 225.0)
+    assert ds.attrs["n_boxes"] == len(phis)
+    np.testing.assert_allclose(np.sort(ds["sample_phi"].values[: len(phis)]), np.sort(phis), rtol=1e-6)
     out = str(tmp_path / "s.nc")
     ds.to_netcdf(out)
     agg = aggregate_packing([out])
