@@ -4,13 +4,14 @@ import numpy as np
 
 from proliferate.config import validate
 from proliferate.engine import dynamics as D
-from proliferate.engine.engine import model_arrays
+from proliferate.engine.model import N_COUNTERS, Particles, build, new_work
 
 
-def arrays_for(cfg):
+def model_for(cfg):
+    """(validated cfg, Model, Grid) of a config."""
     cfg = validate(cfg)
-    ip, fp = model_arrays(cfg)
-    return cfg, ip, fp
+    model, grid = build(cfg)
+    return cfg, model, grid
 
 
 def state(xs, ys, ths, gs, gammas=None, cap=64):
@@ -24,20 +25,22 @@ def state(xs, ys, ths, gs, gammas=None, cap=64):
     return out
 
 
-def advance(st, t_target, ip, fp, t=0.0):
-    counters = np.zeros(D.N_COUNTERS, dtype=np.int64)
-    res = D.advance(st["n"], st["x"], st["y"], st["th"], st["g"], st["gam"], st["ids"], 100, t,
-                    t_target, ip, fp, counters)
+def particles(st):
+    return Particles(st["x"], st["y"], st["th"], st["g"], st["gam"], st["ids"])
+
+
+def advance(st, t_target, model, grid, t=0.0):
+    counters = np.zeros(N_COUNTERS, dtype=np.int64)
+    res = D.advance(st["n"], particles(st), 100, t, t_target, model, grid, counters)
     status, n, next_id, t, i, j, val = res
     st["n"] = n
     return status, t, counters, (i, j, val)
 
 
-def forces(st, ip, fp):
+def forces(st, model, grid):
     """Net force, torque and velocities of the current state."""
     n = st["n"]
-    w = D.work_arrays(max(n, 1))
-    counters = np.zeros(D.N_COUNTERS, dtype=np.int64)
-    D._velocities(n, ip, fp, st["x"], st["y"], st["th"], st["g"], w, counters, True)
-    L, c, s, hx, hy, rb, mut, mur, fx, fy, tau, sxx, syy, sxy, vx, vy, om = w
-    return {k: v[:n].copy() for k, v in dict(fx=fx, fy=fy, tau=tau, vx=vx, vy=vy, om=om, sxx=sxx, syy=syy, sxy=sxy, L=L).items()}
+    w = new_work(max(n, 1))
+    counters = np.zeros(N_COUNTERS, dtype=np.int64)
+    D.velocities(n, model, grid, st["x"], st["y"], st["th"], st["g"], w, counters, True)
+    return {k: getattr(w, k)[:n].copy() for k in ("fx", "fy", "tau", "vx", "vy", "om", "sxx", "syy", "sxy", "L")}

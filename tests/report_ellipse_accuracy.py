@@ -10,7 +10,7 @@ one JSON line per category; the same study, as netCDF and a chart, is part of
 import json
 import sys
 
-from proliferate.speed_accuracy.contacts import contact_study
+from oracles.solver_study import contact_study
 
 
 def main(n=40):

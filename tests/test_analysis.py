@@ -4,9 +4,9 @@ import numpy as np
 import pytest
 from scipy.special import j0
 
-from engine_helpers import arrays_for, forces, state
+from engine_helpers import model_for, forces, state
 from proliferate.analysis import (
-    box_packing, boxes, channel_centre_stress, channel_flow, channel_order, damped_oscillation,
+    box_packing, channel_centre_stress, channel_flow, channel_order, damped_oscillation,
     fit_damped_oscillation, folded_angle_deg, local_velocity_frame, local_velocity_statistics,
     binned_tail_statistics, neighbourhood_sketch, order_binned_sums,
     nematic_tensor, orientation_correlation, pairs_within, particle_areas, radial_flow,
@@ -15,6 +15,7 @@ from proliferate.analysis import (
 import shapely
 import shapely.affinity
 from shapely.geometry import LineString, Point, Polygon
+from proliferate.domains import domain
 from proliferate.engine import dynamics as D
 
 
@@ -247,10 +248,10 @@ def test_neighbourhood_sketch_is_in_the_director_frame_and_rigid_motion_vanishes
 
 
 def test_stress_of_two_particles_pressed_together():
-    cfg, ip, fp = arrays_for(dict(shape="rod", aspect=3.0, geometry="disk", disk_radius=20.0))
-    W = fp[D.F_WIDTH]
+    cfg, model, grid = model_for(dict(shape="rod", aspect=3.0, geometry="disk", disk_radius=20.0))
+    W = model.width
     st = state([0.0, 0.0], [0.0, 0.9 * W], [0.0, 0.0], [0.5, 0.5])
-    f = forces(st, ip, fp)
+    f = forces(st, model, grid)
     area = 7.0
     sxx, syy, sxy = region_stress(f["sxx"], f["syy"], f["sxy"], area)
     F = f["fy"][1]  # force on the upper particle (pushed up)
@@ -264,7 +265,7 @@ def test_stress_of_two_particles_pressed_together():
 
 
 def test_packing_of_a_known_lattice():
-    corners = boxes("channel", 15.0, channel_width=30.0, channel_length=47.0)
+    corners = domain(dict(geometry="channel", channel_width=30.0, channel_length=47.0)).packing_boxes(15.0)
     assert len(corners) == 2 * 3
     a_d = 2.0
     g = np.full(4, 0.5)
@@ -278,10 +279,10 @@ def test_packing_of_a_known_lattice():
     assert np.all(count == 25)  # 5 x 5 lattice sites per 15 x 15 box
     assert np.allclose(phi, 25 * A[0] / 225)
     # disk: one box centred on the origin; R = 30 holds it and its four neighbours
-    dcorners = boxes("disk", 15.0, disk_radius=30.0)
+    dcorners = domain(dict(geometry="disk", disk_radius=30.0)).packing_boxes(15.0)
     assert sorted(map(tuple, dcorners)) == [(-22.5, -7.5), (-7.5, -22.5), (-7.5, -7.5), (-7.5, 7.5), (7.5, -7.5)]
-    assert len(boxes("disk", 15.0, disk_radius=15.0)) == 1  # the default disk: one box
-    assert len(boxes("disk", 15.0, disk_radius=10.0)) == 0
+    assert len(domain(dict(geometry="disk", disk_radius=15.0)).packing_boxes(15.0)) == 1  # the default disk: one box
+    assert len(domain(dict(geometry="disk", disk_radius=10.0)).packing_boxes(15.0)) == 0
 
 
 def _outline(x, y, th, L, shape, a_d, quad_segs=64):

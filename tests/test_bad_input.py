@@ -15,7 +15,7 @@ from proliferate.cli import main
 from proliferate.config import ConfigError, validate
 from proliferate.engine.simulation import Run
 from proliferate.io import TrajectoryError, read_trajectory
-from proliferate.statistics import channel_statistics
+from proliferate.studies import channel, packing
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
@@ -63,7 +63,9 @@ def test_incomplete_trajectory_stops_its_statistics_naming_the_run(good, tmp_pat
         ds.complete = "false"
         ds.error = "overlap 0.6 W exceeds max_overlap"
     with pytest.raises(TrajectoryError, match="rod_channel_ad2_seed0.nc is incomplete.*max_overlap"):
-        channel_statistics(str(stopped), 0.0, 2.0)
+        read_trajectory(str(stopped), require_complete=True)  # as the workflow adapters read
+    with pytest.raises(TrajectoryError, match="rod_channel_ad2_seed0.nc is incomplete.*max_overlap"):
+        channel.study(read_trajectory(str(stopped)), 0.0, 2.0)  # and a study refuses it itself
 
 
 def test_seed_region_outside_the_domain_is_refused():
@@ -117,9 +119,7 @@ def test_workflow_config_errors_exit_2_before_any_job(tmp_path, text, message):
 
 
 def test_domain_smaller_than_a_packing_box_warns_and_adds_nothing(good, caplog):
-    from proliferate.statistics import packing_statistics
-
     with caplog.at_level("WARNING", logger="proliferate"):
-        ds = packing_statistics(good, t_min=0.0)
+        ds = packing.study(read_trajectory(good), t_min=0.0)
     assert ds.attrs["n_boxes"] == 0 and int(ds["count"].sum()) == 0
     assert "no 15 x 15 packing box fits in the domain" in caplog.text

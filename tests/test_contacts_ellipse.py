@@ -5,9 +5,9 @@ import functools
 import numpy as np
 import pytest
 
-from proliferate.contacts import ellipse_force, ellipse_intersections
-from proliferate.contacts.adversarial import CATEGORIES, generate_cases, naive_intersections
-from proliferate.contacts.reference import as_float, evaluate_case, reference_points
+from proliferate.contacts import ellipse_contact_force, ellipse_crossings
+from oracles.adversarial import CATEGORIES, generate_cases, naive_intersections
+from oracles.reference import as_float, evaluate_case, reference_points, size_of
 
 N_CASES = 40
 
@@ -23,7 +23,7 @@ def test_counts_and_points_match_reference(category):
     rng = np.random.default_rng(7)
     failures = []
     for e1, e2, ref in _cases_with_reference(category):
-        r = evaluate_case(e1, e2, ellipse_intersections, rng, reference=ref)
+        r = evaluate_case(e1, e2, ellipse_crossings, rng, reference=ref)
         assert r["even"], (e1, e2, r)
         if not (r["count_ok"] and r["points_ok"]):
             failures.append((e1, e2, r))
@@ -35,7 +35,7 @@ def test_expected_counts_by_construction():
     for cat, n in (("tangent_gap", 0), ("contained", 0), ("crossing4", 4), ("tangent_overlap", 2),
                    ("daughters_grown", 2), ("circles", 2), ("circles_same_x", 2)):
         for e1, e2 in generate_cases(cat, N_CASES, seed=3):
-            assert len(ellipse_intersections(e1, e2)) == n, (cat, e1, e2)
+            assert len(ellipse_crossings(e1, e2)) == n, (cat, e1, e2)
 
 
 def test_checker_catches_the_naive_quartic():
@@ -58,11 +58,11 @@ def test_chord_midpoint_and_direction(category):
         if len(ref) != 2:
             continue
         # the length of a nearly tangent chord is as ill-conditioned as its ends
-        ends_tol = evaluate_case(e1, e2, ellipse_intersections, rng, reference=ref)["tol"]
-        size = max(e1[2], e1[3], e2[2], e2[3])
+        ends_tol = evaluate_case(e1, e2, ellipse_crossings, rng, reference=ref)["tol"]
+        size = size_of(e1, e2)
         chord = ref[1] - ref[0]
         mid = 0.5 * (ref[0] + ref[1])
-        f, _t1, _t2, c, m, kind = ellipse_force(e1, e2, k)
+        f, _t1, _t2, c, m, kind = ellipse_contact_force(e1, e2, k)
         assert kind == "crossing"
         pos = max(abs(e1[0]), abs(e1[1]))
         assert np.hypot(*(c - mid)) <= 2e-14 * size + 4 * np.spacing(pos), (e1, e2)
@@ -83,7 +83,8 @@ def _polygon(e, shift=(0.0, 0.0), segments=2048):
     """An ellipse as a shapely polygon (vertices on the outline), moved by ``shift``."""
     from shapely.geometry import Polygon
 
-    cx, cy, a, b, t = e
+    cx, cy, t, length, width = e
+    a, b = length / 2, width / 2
     s = np.linspace(0, 2 * np.pi, segments, endpoint=False)
     u, v = a * np.cos(s), b * np.sin(s)
     return Polygon(np.column_stack([cx + shift[0] + np.cos(t) * u - np.sin(t) * v,
@@ -93,7 +94,7 @@ def _polygon(e, shift=(0.0, 0.0), segments=2048):
 def _force_tol(k, e1, e2, chord, shift=0.0):
     """Rounding bound for a chord force: the ends of a chord of length c move by
     ~ eps * size * size / c when the inputs move by eps * size (tangency conditioning)."""
-    size = max(e1[2], e1[3], e2[2], e2[3])
+    size = size_of(e1, e2)
     pos = size + max(abs(np.asarray(e1[:2])).max(), abs(np.asarray(e2[:2])).max(), abs(shift))
     eps = np.finfo(float).eps
     return k * (64 * eps * pos + 8 * eps * pos * size / max(chord, 1e-300))
@@ -109,9 +110,9 @@ def _all_pairs():
 def test_swap_newton_and_torque_balance():
     k = 2.0
     for e1, e2 in _all_pairs():
-        f12, ta, tb, _c, m, kind = ellipse_force(e1, e2, k)
-        f21, tb2, ta2, _c2, m2, kind2 = ellipse_force(e2, e1, k)
-        scale = k * max(e1[2], e1[3], e2[2], e2[3])
+        f12, ta, tb, _c, m, kind = ellipse_contact_force(e1, e2, k)
+        f21, tb2, ta2, _c2, m2, kind2 = ellipse_contact_force(e2, e1, k)
+        scale = k * size_of(e1, e2)
         tol = _force_tol(k, e1, e2, m)
         assert kind == kind2
         assert np.allclose(f12, -f21, atol=tol, rtol=0), (e1, e2)
@@ -121,8 +122,8 @@ def test_swap_newton_and_torque_balance():
         cross = lambda a, b: a[0] * b[1] - a[1] * b[0]
         total = ta + tb + cross(r1, f12) + cross(r2, -f12)
         assert abs(total) <= 1e-13 * scale * (1 + np.abs(r1).max()), (e1, e2, total)
-        p = ellipse_intersections(e1, e2)
-        q = ellipse_intersections(e2, e1)
+        p = ellipse_crossings(e1, e2)
+        q = ellipse_crossings(e2, e1)
         assert len(p) == len(q)
         for a in p:
             assert np.min(np.hypot(*(q - a).T)) < tol / k
@@ -132,23 +133,23 @@ def test_translation_and_rotation_invariance():
     k = 1.5
     rng = np.random.default_rng(11)
     for e1, e2 in _all_pairs():
-        f, ta, tb, c, m, kind = ellipse_force(e1, e2, k)
-        p = ellipse_intersections(e1, e2)
+        f, ta, tb, c, m, kind = ellipse_contact_force(e1, e2, k)
+        p = ellipse_crossings(e1, e2)
         shift = rng.uniform(-100, 100, 2)
         s1 = (e1[0] + shift[0], e1[1] + shift[1]) + e1[2:]
         s2 = (e2[0] + shift[0], e2[1] + shift[1]) + e2[2:]
-        fs, tas, tbs, cs, ms, _ = ellipse_force(s1, s2, k)
+        fs, tas, tbs, cs, ms, _ = ellipse_contact_force(s1, s2, k)
         tol = _force_tol(k, e1, e2, m, shift=np.abs(shift).max())
         assert np.allclose(fs, f, atol=tol) and abs(tas - ta) < 2 * tol and abs(tbs - tb) < 2 * tol
-        assert np.allclose(ellipse_intersections(s1, s2), p + shift, atol=tol / k)
+        assert np.allclose(ellipse_crossings(s1, s2), p + shift, atol=tol / k)
         phi = rng.uniform(0, 2 * np.pi)
         R = np.array([[np.cos(phi), -np.sin(phi)], [np.sin(phi), np.cos(phi)]])
-        r1 = tuple(R @ e1[:2]) + (e1[2], e1[3], e1[4] + phi)
-        r2 = tuple(R @ e2[:2]) + (e2[2], e2[3], e2[4] + phi)
-        fr, tar, tbr, cr, mr, _ = ellipse_force(r1, r2, k)
+        r1 = tuple(R @ e1[:2]) + (e1[2] + phi, e1[3], e1[4])
+        r2 = tuple(R @ e2[:2]) + (e2[2] + phi, e2[3], e2[4])
+        fr, tar, tbr, cr, mr, _ = ellipse_contact_force(r1, r2, k)
         tol = _force_tol(k, e1, e2, m)
         assert np.allclose(fr, R @ f, atol=tol) and abs(tar - ta) < 2 * tol
-        pr = ellipse_intersections(r1, r2)
+        pr = ellipse_crossings(r1, r2)
         assert len(pr) == len(p)
         for a in p @ R.T:
             assert np.min(np.hypot(*(pr - a).T)) < tol / k
@@ -156,25 +157,25 @@ def test_translation_and_rotation_invariance():
 
 def test_containment_rule():
     k = 2.0
-    outer = (0.0, 0.0, 1.0, 0.6, 0.3)
-    inner = (0.1, 0.05, 0.3, 0.2, 1.0)
-    f, ta, tb, c, m, kind = ellipse_force(inner, outer, k)
+    outer = (0.0, 0.0, 0.3, 2.0, 1.2)  # semi-axes 1 and 0.6
+    inner = (0.1, 0.05, 1.0, 0.6, 0.4)  # semi-axes 0.3 and 0.2
+    f, ta, tb, c, m, kind = ellipse_contact_force(inner, outer, k)
     assert kind == "contained"
     d = np.array(inner[:2]) - np.array(outer[:2])
     assert np.allclose(f, k * 2 * 0.2 * d / np.linalg.norm(d))
     assert ta == 0.0 and tb == 0.0
-    f2, *_ = ellipse_force(outer, inner, k)
+    f2, *_ = ellipse_contact_force(outer, inner, k)
     assert np.allclose(f2, -f)
 
 
 def test_disjoint_gives_nothing():
-    f, ta, tb, c, m, kind = ellipse_force((0, 0, 1, 0.5, 0), (2.5, 0, 1, 0.5, 0), 1.0)
+    f, ta, tb, c, m, kind = ellipse_contact_force((0, 0, 0, 2, 1), (2.5, 0, 0, 2, 1), 1.0)
     assert kind == "disjoint" and not f.any() and ta == 0 and tb == 0
 
 
 def test_bad_input_is_rejected():
     with pytest.raises(ValueError, match="semi-axes"):
-        ellipse_intersections((0, 0, -1, 1, 0), (0, 0, 1, 1, 0))
+        ellipse_crossings((0, 0, 0, -2, 2), (0, 0, 0, 2, 2))
 
 
 def test_a_small_ellipse_poking_out_of_a_large_one_is_found_in_either_order():
@@ -183,7 +184,7 @@ def test_a_small_ellipse_poking_out_of_a_large_one_is_found_in_either_order():
     ellipse comes first.  Before the fix (always the first ellipse's frame, dips shallower
     than the coefficients' rounding bound taken for tangency) 30 of 55 such cases in the
     1e-7 decade were missed (tests/report_poking_out.py)."""
-    from proliferate.contacts.reference import poking_chord, stable_count
+    from oracles.reference import poking_chord, stable_count
 
     checked = 0
     for e1, e2 in generate_cases("poking_out", 60, seed=21):
@@ -192,7 +193,7 @@ def test_a_small_ellipse_poking_out_of_a_large_one_is_found_in_either_order():
             continue
         checked += 1
         for p, q in ((e1, e2), (e2, e1)):
-            assert len(ellipse_intersections(p, q)) == 2, (p, q)
-            kind = ellipse_force(p, q, 1.0)[5]
+            assert len(ellipse_crossings(p, q)) == 2, (p, q)
+            kind = ellipse_contact_force(p, q, 1.0)[5]
             assert kind == "crossing", (p, q)
     assert checked >= 20

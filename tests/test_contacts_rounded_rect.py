@@ -5,7 +5,7 @@ import pytest
 import shapely
 from shapely.geometry import LineString, MultiPoint, Point, Polygon
 
-from proliferate.contacts import rod_force, rounded_rect_contact, rounded_rect_contact_normal
+from proliferate.contacts import rod_contact_force, rounded_rect_contact, rounded_rect_contact_normal
 
 
 def frame_vertices(r):
@@ -127,7 +127,7 @@ def test_parallel_flat_sides_use_the_midpoint_of_the_overlap():
         assert p2 @ u == pytest.approx(0.5 * (lo + hi), abs=1e-12)
         # the force is normal to the sides (along v) at the midpoint, so the torque about
         # each centre is the lever of the midpoint along u times the force
-        f, t1, t2, c, h = rod_force(r1, r2, 10.0)
+        f, t1, t2, c, h = rod_contact_force(r1, r2, 10.0)
         R1, R2 = r1[5], r2[5]
         reach = R1 + R2
         hertz = 0.5 * 10.0 * np.sqrt(R1 * R2 / reach) * (reach - gap) ** 1.5 if gap < reach else 0.0
@@ -148,7 +148,7 @@ def test_centred_parallel_rods_feel_no_torque():
             u = np.array([np.cos(theta), np.sin(theta)])
             vv = np.array([-u[1], u[0]])
             c2 = 0.97 * W * vv
-            f, t1, t2, _c, h = rod_force((0.0, 0.0, theta, L, W, R), (c2[0], c2[1], theta, L, W, R), 10.0)
+            f, t1, t2, _c, h = rod_contact_force((0.0, 0.0, theta, L, W, R), (c2[0], c2[1], theta, L, W, R), 10.0)
             assert h > 0 and abs(t1) < 1e-12 * np.hypot(*f) and abs(t2) < 1e-12 * np.hypot(*f)
 
 
@@ -192,8 +192,8 @@ def test_force_law_newton_and_torque_balance():
     cross = lambda a, b: a[0] * b[1] - a[1] * b[0]
     touched = 0
     for r1, r2 in random_pairs(300, seed=6, spread=0.7):
-        f, t1, t2, c, h = rod_force(r1, r2, Y)
-        g, s2, s1, c2, h2 = rod_force(r2, r1, Y)
+        f, t1, t2, c, h = rod_contact_force(r1, r2, Y)
+        g, s2, s1, c2, h2 = rod_contact_force(r2, r1, Y)
         sd, _, _ = rounded_rect_contact(r1, r2)
         R = r1[5]
         if sd < R + r2[5]:
@@ -215,7 +215,7 @@ def test_equal_radii_reduce_to_the_papers_law():
     R = 0.5
     r1 = (0.0, 0.0, 0.0, 3.0, W, R)
     r2 = (0.0, 0.9, 0.0, 3.0, W, R)
-    f, *_ = rod_force(r1, r2, 7.0)
+    f, *_ = rod_contact_force(r1, r2, 7.0)
     # F = (Y/2) sqrt(R_c/2) (2 R_c - |delta|)^{3/2}
     assert f[1] == pytest.approx(-(7.0 / 2) * np.sqrt(R / 2) * (2 * R - 0.9) ** 1.5, rel=1e-14)
     assert f[0] == 0.0
@@ -231,7 +231,7 @@ def test_daughters_of_a_spherocylinder_touch_without_force():
         c = np.array([12.3, -4.5])
         d1 = tuple(c + L_div / 4 * n) + (theta, L_div / 2, W, R)
         d2 = tuple(c - L_div / 4 * n) + (theta, L_div / 2, W, R)
-        f, t1, t2, _c, h = rod_force(d1, d2, 1e4)
+        f, t1, t2, _c, h = rod_contact_force(d1, d2, 1e4)
         assert np.hypot(*f) < 1e-12 and abs(t1) < 1e-12
 
 
@@ -324,7 +324,7 @@ def test_load_centroid_torque_is_continuous_through_parallel():
         out = []
         for eps in (1e-9, 1e-7, 1e-6):
             r2 = (0.0, W * 0.97, eps, L, W, R)
-            _f, t1, _t2, _c, _h = rod_force(r1, r2, 100.0, rule=rule)
+            _f, t1, _t2, _c, _h = rod_contact_force(r1, r2, 100.0, rule=rule)
             out.append(t1)
         torques[rule] = out
     closest, centroid = torques["closest"], torques["load_centroid"]

@@ -6,14 +6,13 @@ import pytest
 import shapely
 from shapely.geometry import Point, Polygon
 
-from engine_helpers import advance, arrays_for, forces, state
+from engine_helpers import advance, model_for, forces, state
 from proliferate.engine import dynamics as D
 from proliferate.engine.rng import growth_rate, uniform01
 from proliferate.engine.simulation import Run
 from proliferate.io import read_trajectory
-from proliferate.shapes import (
-    ellipse_polar_moment, rod_area, rod_corner_radius, rod_polar_moment, width_from_aspect,
-)
+from proliferate.engine.model import C_CONTACTS, C_DIVISIONS, C_REMOVED
+from proliferate.shapes import ellipse, rod, width_from_aspect
 
 LAMBDA = 0.6836  # solves 2 E[exp(-Lambda/gamma)] = 1 for gamma ~ U[3/4, 5/4]
 
@@ -74,17 +73,17 @@ def test_free_colony_grows_exponentially_and_mean_g(tmp_path):
 
 @pytest.mark.parametrize("shape", ["rod", "ellipse"])
 def test_two_overlapping_particles_relax_apart_along_the_normal(shape):
-    cfg, ip, fp = arrays_for(dict(shape=shape, aspect=3.0, geometry="disk", disk_radius=20.0,
+    cfg, model, grid = model_for(dict(shape=shape, aspect=3.0, geometry="disk", disk_radius=20.0,
                                   growth_rate_min=1e-9, growth_rate_max=2e-9))
-    W = fp[D.F_WIDTH]
+    W = model.width
     # side by side, parallel, overlapping by 10% of W (an offset along the axis would
     # put the force off the centres and rightly rotate them)
     st = state([0.0, 0.0], [0.0, 0.9 * W], [0.0, 0.0], [0.5, 0.5])
-    f0 = forces(st, ip, fp)
+    f0 = forces(st, model, grid)
     assert f0["fy"][0] < 0 < f0["fy"][1]
     assert f0["fx"][0] == pytest.approx(0, abs=1e-9 * abs(f0["fy"][0]))
     assert f0["fy"][0] == -f0["fy"][1] and f0["fx"][0] == -f0["fx"][1]  # exactly
-    status, t, counters, _ = advance(st, 0.2, ip, fp)
+    status, t, counters, _ = advance(st, 0.2, model, grid)
     assert status == D.OK and t == 0.2
     gap = st["y"][1] - st["y"][0]
     assert gap > 0.97 * W  # relaxed to (near) contact
@@ -111,15 +110,15 @@ def test_division_places_daughters_inside_the_mother(shape, a_d):
     outline except the corner roundings of the new ends (rods: (4 - pi) R_c^2 in all;
     ellipses: the two half-length ellipses have the mother's area but not its outline),
     never overlap each other, and carry fresh ids and g = 0."""
-    cfg, ip, fp = arrays_for(dict(shape=shape, aspect=a_d, geometry="disk", disk_radius=20.0))
-    W = fp[D.F_WIDTH]
-    rc = fp[D.F_RC]
+    cfg, model, grid = model_for(dict(shape=shape, aspect=a_d, geometry="disk", disk_radius=20.0))
+    W = model.width
+    rc = model.rc
     theta = 0.7
     st = state([1.0], [2.0], [theta], [1.0 - 1e-9])
     L_div = a_d * W
     mother = _outline_polygon(shape, 1.0, 2.0, theta, L_div, W, rc)
-    status, t, counters, _ = advance(st, 1e-6, ip, fp)
-    assert status == D.OK and st["n"] == 2 and counters[D.C_DIVISIONS] == 1
+    status, t, counters, _ = advance(st, 1e-6, model, grid)
+    assert status == D.OK and st["n"] == 2 and counters[C_DIVISIONS] == 1
     assert np.all(st["th"][:2] == theta) and np.all(st["g"][:2] == 0.0)
     assert sorted(st["ids"][:2]) == [100, 101]  # fresh ids
     L = (1 + st["g"][:2]) * a_d * W / 2
@@ -133,7 +132,7 @@ def test_division_places_daughters_inside_the_mother(shape, a_d):
         assert union.area == pytest.approx(mother.area, rel=1e-4)
         assert mother.difference(union).area == pytest.approx(union.difference(mother).area, rel=1e-3)
     # the daughters touch without overlapping: no force
-    f = forces(st, ip, fp)
+    f = forces(st, model, grid)
     assert np.abs(f["fx"]).max() < 1e-6 and np.abs(f["fy"]).max() < 1e-6
 
 
@@ -143,10 +142,10 @@ def test_particles_leaving_the_domain_are_removed_at_that_step_and_never_return(
     slowly (soft contacts) by an overlapping neighbour: each is removed at the first step
     that ends with its centre outside, counted once, and its id never reappears."""
     extra = dict(channel_width=12.0, channel_length=10.0) if geometry == "channel" else dict(disk_radius=5.0)
-    cfg, ip, fp = arrays_for(dict(shape="rod", aspect=2.0, geometry=geometry, growth_rate_min=1e-9,
+    cfg, model, grid = model_for(dict(shape="rod", aspect=2.0, geometry=geometry, growth_rate_min=1e-9,
                                   growth_rate_max=2e-9, step_control="fixed", dt_fixed=1e-3, rod_stiffness=300.0,
                                   **extra))
-    W = fp[D.F_WIDTH]
+    W = model.width
     edge = 5.0
     # three pairs overlapping along the outward direction; the outer one of each pair
     # is pushed across the boundary, the inner one inwards; one lone particle far inside
@@ -173,7 +172,7 @@ def test_particles_leaving_the_domain_are_removed_at_that_step_and_never_return(
     for step in range(3000):
         ids_before = set(st["ids"][: st["n"]].tolist())
         x_prev, y_prev = st["x"][: st["n"]].copy(), st["y"][: st["n"]].copy()
-        status, t, counters, _ = advance(st, t + 1e-3, ip, fp, t=t)
+        status, t, counters, _ = advance(st, t + 1e-3, model, grid, t=t)
         assert status == D.OK
         ids_after = set(st["ids"][: st["n"]].tolist())
         assert ids_after <= ids_before  # nothing reappears, nothing new
@@ -191,25 +190,25 @@ def test_particles_leaving_the_domain_are_removed_at_that_step_and_never_return(
 
 
 def test_removal_counter_counts_each_removed_particle_once():
-    cfg, ip, fp = arrays_for(dict(shape="ellipse", aspect=2.0, geometry="disk", disk_radius=3.0,
+    cfg, model, grid = model_for(dict(shape="ellipse", aspect=2.0, geometry="disk", disk_radius=3.0,
                                   growth_rate_min=1e-9, growth_rate_max=2e-9))
     # four particles already outside, two inside: one step removes the four
     st = state([3.5, -3.2, 0.0, 0.0, 0.5, -0.5], [0.0, 0.0, 3.1, -4.0, 0.0, 0.0], [0.0] * 6, [0.2] * 6)
-    status, t, counters, _ = advance(st, 1e-4, ip, fp)
-    assert status == D.OK and st["n"] == 2 and counters[D.C_REMOVED] == 4
+    status, t, counters, _ = advance(st, 1e-4, model, grid)
+    assert status == D.OK and st["n"] == 2 and counters[C_REMOVED] == 4
     assert sorted(st["ids"][:2]) == [4, 5]
-    status, t, counters2, _ = advance(st, 2e-4, ip, fp, t=t)
-    assert counters2[D.C_REMOVED] == 0 and st["n"] == 2
+    status, t, counters2, _ = advance(st, 2e-4, model, grid, t=t)
+    assert counters2[C_REMOVED] == 0 and st["n"] == 2
 
 
 def test_periodic_images_interact_across_the_channel_side():
-    cfg, ip, fp = arrays_for(dict(shape="rod", aspect=2.0, geometry="channel", channel_width=12.0))
-    W = fp[D.F_WIDTH]
+    cfg, model, grid = model_for(dict(shape="rod", aspect=2.0, geometry="channel", channel_width=12.0))
+    W = model.width
     half = 6.0
     # rods pointing along y, overlapping through the side x = +-6
     a = state([half - 0.45 * W, -half + 0.45 * W], [0.0, 0.3], [np.pi / 2, np.pi / 2], [0.3, 0.6])
     b = state([-0.45 * W, 0.45 * W], [0.0, 0.3], [np.pi / 2, np.pi / 2], [0.3, 0.6])
-    fa, fb = forces(a, ip, fp), forces(b, ip, fp)
+    fa, fb = forces(a, model, grid), forces(b, model, grid)
     assert fa["fx"][0] < 0 < fa["fx"][1]  # pushed apart through the boundary
     for key in ("fx", "fy", "tau", "sxx", "syy", "sxy"):
         assert np.allclose(fa[key], fb[key], rtol=1e-9, atol=1e-12), key
@@ -217,25 +216,25 @@ def test_periodic_images_interact_across_the_channel_side():
 
 @pytest.mark.parametrize("shape", ["rod", "ellipse"])
 def test_hard_walls_push_back(shape):
-    cfg, ip, fp = arrays_for(dict(shape=shape, aspect=2.0, geometry="channel", channel_width=12.0,
+    cfg, model, grid = model_for(dict(shape=shape, aspect=2.0, geometry="channel", channel_width=12.0,
                                   channel_walls=True))
-    W = fp[D.F_WIDTH]
+    W = model.width
     st = state([6.0 - 0.4 * W, -6.0 + 0.4 * W, 0.0], [0.0, 3.0, -3.0], [np.pi / 2, 0.3, 0.0], [0.5, 0.5, 0.5])
-    f = forces(st, ip, fp)
+    f = forces(st, model, grid)
     assert f["fx"][0] < 0 < f["fx"][1] and f["fx"][2] == 0.0
     # a particle standing straight against the wall feels no torque
     assert abs(f["tau"][0]) < 1e-9 * abs(f["fx"][0])
 
 
 def _relaxed_positions(integrator, dt, shape, t_end):
-    cfg, ip, fp = arrays_for(dict(shape=shape, aspect=3.0, geometry="disk", disk_radius=20.0,
+    cfg, model, grid = model_for(dict(shape=shape, aspect=3.0, geometry="disk", disk_radius=20.0,
                                   growth_rate_min=1e-9, growth_rate_max=2e-9, integrator=integrator,
                                   step_control="fixed", dt_fixed=dt, rod_stiffness=2e4, ellipse_stiffness=200.0))
-    W = fp[D.F_WIDTH]
+    W = model.width
     st = state([0.0, 0.3, -0.8], [0.0, 0.7 * W, 0.4], [0.0, 0.2, 1.2], [0.5, 0.3, 0.7])
-    status, t, counters, _ = advance(st, t_end, ip, fp)
+    status, t, counters, _ = advance(st, t_end, model, grid)
     assert status == D.OK
-    return np.concatenate([st["x"][:3], st["y"][:3], st["th"][:3]]), counters[D.C_CONTACTS]
+    return np.concatenate([st["x"][:3], st["y"][:3], st["th"][:3]]), counters[C_CONTACTS]
 
 
 # The chord law (F ~ sqrt(depth)) lets a contact open in finite time, a kink in the
@@ -260,22 +259,22 @@ def test_euler_is_first_and_heun_second_order(shape, t_end, dts):
 def test_mobilities_match_polygon_moments():
     for a_d in (0.3, 0.8, 1.5, 3.0, 6.0):
         W = width_from_aspect(a_d)
-        rc = rod_corner_radius(a_d, W)
+        rc = rod.corner_radius(a_d, W)
         for g in (0.0, 0.5, 1.0):
             L = (1 + g) * a_d * W / 2
             hx, hy = max(L / 2 - rc, 0), max(W / 2 - rc, 0)
             frame = Polygon([(-hx, -hy), (hx, -hy), (hx, hy), (-hx, hy)]) if hx > 0 and hy > 0 else (
                 shapely.LineString([(-hx, -hy), (hx, hy)]) if hx + hy > 0 else Point(0, 0))
             poly = frame.buffer(rc, quad_segs=512)
-            assert rod_area(L, W, rc) == pytest.approx(poly.area, rel=1e-5)
+            assert rod.area(L, W, rc) == pytest.approx(poly.area, rel=1e-5)
             # polar moment by triangulating from the centre: J = sum over edges
             xy = np.asarray(poly.exterior.coords)
             x0, y0, x1, y1 = xy[:-1, 0], xy[:-1, 1], xy[1:, 0], xy[1:, 1]
             cr = x0 * y1 - x1 * y0
             J = abs(np.sum(cr * (x0**2 + x0 * x1 + x1**2 + y0**2 + y0 * y1 + y1**2))) / 12  # either orientation
-            assert rod_polar_moment(L, W, rc) == pytest.approx(J, rel=1e-5)
+            assert rod.polar_moment(L, W, rc) == pytest.approx(J, rel=1e-5)
     a, b = 0.8, 0.3  # ellipse J = A (a^2 + b^2) / 4 = pi a b (a^2 + b^2) / 4
-    assert ellipse_polar_moment(2 * a, 2 * b) == pytest.approx(np.pi * a * b * (a * a + b * b) / 4)
+    assert ellipse.polar_moment(2 * a, 2 * b, 0.0) == pytest.approx(np.pi * a * b * (a * a + b * b) / 4)
 
 
 @pytest.mark.parametrize("shape", ["rod", "ellipse"])

@@ -5,11 +5,11 @@ whose inner frames penetrate, and blow-ups that must stop with the engine's erro
 import numpy as np
 import pytest
 
-from proliferate.contacts import ellipse_force, rod_force
+from proliferate.contacts import ellipse_contact_force, rod_contact_force
 from proliferate.engine import SimulationError
 from proliferate.engine.simulation import Run
 from proliferate.io import read_trajectory
-from proliferate.shapes import ELLIPSE, ROD, run_geometry
+from proliferate.shapes import shape as shape_of
 from proliferate.speed_accuracy.integrators import colony_state, evolve, observables
 
 DENSE = dict(shape="rod", aspect=2.0, geometry="channel", channel_width=8.0, channel_length=10.0, seed=3)
@@ -48,19 +48,19 @@ def test_touching_daughters_feel_no_force(a_d):
     Ellipses: the chord law is infinitely stiff at first touch (chord ~ sqrt(depth)), so a
     rounding-level overlap may leave a chord of ~sqrt(eps) W; bound it at 1e-6 k_e W."""
     rng = np.random.default_rng(int(a_d * 100))
-    for shape in (ROD, ELLIPSE):
-        W, rc = run_geometry(shape, a_d)
+    for shape in ("rod", "ellipse"):
+        W, rc = shape_of(shape).geometry(a_d)
         L = a_d * W
         for _ in range(20):
             th = rng.uniform(0, 2 * np.pi)
             c = rng.uniform(-50, 50, 2)
             n = np.array([np.cos(th), np.sin(th)])
             p1, p2 = c + L / 4 * n, c - L / 4 * n
-            if shape == ROD:
-                f, t1, t2, _cp, _h = rod_force((*p1, th, L / 2, W, rc), (*p2, th, L / 2, W, rc), 1.7e5)
+            if shape == "rod":
+                f, t1, t2, _cp, _h = rod_contact_force((*p1, th, L / 2, W, rc), (*p2, th, L / 2, W, rc), 1.7e5)
                 assert np.hypot(*f) < 1e-12 and abs(t1) < 1e-12 and abs(t2) < 1e-12
             else:
-                f, t1, t2, _cp, _m, _kind = ellipse_force((*p1, L / 4, W / 2, th), (*p2, L / 4, W / 2, th), 300.0)
+                f, t1, t2, _cp, _m, _kind = ellipse_contact_force((*p1, th, L / 2, W), (*p2, th, L / 2, W), 300.0)
                 assert np.hypot(*f) <= 1e-6 * 300.0 * W and abs(t1) <= 1e-6 * 300.0 * W * L
 
 
@@ -69,13 +69,13 @@ def test_oblate_rods_with_penetrating_frames_are_pushed_apart_continuously():
     frames intersect. Through that threshold the force must stay repulsive along the
     line of approach and equal to the Hertz law of the overlap on both branches (distance, separating axis)."""
     a_d = 0.25
-    W, rc = run_geometry(ROD, a_d)
+    W, rc = shape_of("rod").geometry(a_d)
     L = a_d * W  # a plate: W across its axis, L along it
     # two plates stacked along their axis (x): touching at d = L, frames meet at d = L - 2 R_c
     gaps = np.linspace(L - 4 * rc, L - 0.01 * rc, 400)  # from frames deep inside each other to barely touching
     mags = []
     for d in gaps:
-        f, t1, t2, _cp, h = rod_force((0.0, 0.0, 0.0, L, W, rc), (d, 0.0, 0.0, L, W, rc), 1.0)
+        f, t1, t2, _cp, h = rod_contact_force((0.0, 0.0, 0.0, L, W, rc), (d, 0.0, 0.0, L, W, rc), 1.0)
         assert f[0] < 0 and abs(f[1]) < 1e-12 * abs(f[0]) and abs(t1) < 1e-12  # pushed back along -x
         mags.append(-f[0])
     # analytic: faces flat against each other, overlap h = L - d on both branches

@@ -1,7 +1,8 @@
 """Property-based tests (hypothesis) of the contact kernels and the order parameters:
 symmetries that hold for every input, not just for the drawn examples of the other tests.
 
-Rods ``(cx, cy, theta, L, W, R_c)`` and ellipses ``(cx, cy, a, b, theta)`` are drawn
+Rods ``(x, y, theta, L, W, R_c)`` and ellipses ``(x, y, theta, L, W)`` (the contact
+API's one order) are drawn
 with the model's shapes (a_d in [0.25, 8], g in [0, 1]) at distances where they touch
 about half the time.
 """
@@ -12,7 +13,7 @@ from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 
 from proliferate.analysis import nematic_tensor, scalar_order
-from proliferate.contacts import ellipse_force, rod_force, rounded_rect_contact
+from proliferate.contacts import ellipse_contact_force, rod_contact_force, rounded_rect_contact
 
 SETTINGS = settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 angle = st.floats(0.0, 2 * np.pi)
@@ -50,8 +51,8 @@ def rod_pairs():
 
 
 def ellipse_pairs():
-    return _pair().map(lambda p: ((0.0, 0.0, p[0] / 2, p[2] / 2, p[5]),
-                                  (p[4][0], p[4][1], p[1] / 2, p[2] / 2, p[6])))
+    return _pair().map(lambda p: ((0.0, 0.0, p[5], p[0], p[2]),
+                                  (p[4][0], p[4][1], p[6], p[1], p[2])))
 
 
 def _cross(a, b):
@@ -61,9 +62,7 @@ def _cross(a, b):
 def _rotated(p, phi, kind):
     R = np.array([[np.cos(phi), -np.sin(phi)], [np.sin(phi), np.cos(phi)]])
     c = R @ np.array(p[:2])
-    if kind == "rod":
-        return (c[0], c[1], p[2] + phi) + tuple(p[3:])
-    return (c[0], c[1], p[2], p[3], p[4] + phi)
+    return (c[0], c[1], p[2] + phi) + tuple(p[3:])  # one order for both shapes
 
 
 def _frames_meet(kind, p, q):
@@ -80,14 +79,14 @@ def _frames_meet(kind, p, q):
 
 def _forces(kind, p, q):
     if kind == "rod":
-        f, t1, t2, _c, _h = rod_force(p, q, 100.0)
+        f, t1, t2, _c, _h = rod_contact_force(p, q, 100.0)
     else:
-        f, t1, t2, _c, _h, _kind = ellipse_force(p, q, 100.0)
+        f, t1, t2, _c, _h, _kind = ellipse_contact_force(p, q, 100.0)
     return f, t1, t2
 
 
 def _scale(kind, p, q):
-    size = max(p[3], p[4]) if kind == "rod" else max(p[2], p[3])
+    size = max(p[3], p[4]) if kind == "rod" else 0.5 * max(p[3], p[4])  # ellipses: the larger semi-axis
     return 100.0 * size * (1 + size)
 
 
@@ -148,7 +147,7 @@ def test_ellipse_force_scales_with_the_chord(pair, lam):
     """Lengths times lam: the chord, so the force k_e |c|, grows as lam, torques as lam^2."""
     p, q = pair
     f, t1, t2 = _forces("ellipse", p, q)
-    scale = lambda r: (r[0] * lam, r[1] * lam, r[2] * lam, r[3] * lam, r[4])
+    scale = lambda r: (r[0] * lam, r[1] * lam, r[2], r[3] * lam, r[4] * lam)
     fl, l1, l2 = _forces("ellipse", scale(p), scale(q))
     tol = 1e-7 * _scale("ellipse", p, q) * lam**2
     assert np.allclose(fl, lam * f, atol=tol)
@@ -169,7 +168,7 @@ def test_force_is_continuous_in_the_overlap(kind, ad, gg, depth):
     def push(h):
         if kind == "rod":
             return _forces(kind, (0.0, 0.0, 0.0, L, W, R), (0.0, W - h, 0.0, L, W, R))[0]
-        return _forces(kind, (0.0, 0.0, L / 2, W / 2, 0.0), (0.0, W - h, L / 2, W / 2, 0.0))[0]
+        return _forces(kind, (0.0, 0.0, 0.0, L, W), (0.0, W - h, 0.0, L, W))[0]
 
     # at first touch: nothing, up to the tangency chord ~ sqrt(eps) W of the ellipses
     assert np.hypot(*push(0.0)) <= 100.0 * 1e-7 * W

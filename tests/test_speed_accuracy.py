@@ -7,7 +7,7 @@ import xarray as xr
 
 from proliferate.engine.simulation import Run
 from proliferate.speed_accuracy import DEFAULTS, plots, settings
-from proliferate.speed_accuracy.contacts import contact_study, naive_local_intersections
+from oracles.solver_study import contact_study, naive_local_intersections
 from proliferate.speed_accuracy.integrators import integrator_study
 from proliferate.speed_accuracy.scaling import scaling_study
 from proliferate.speed_accuracy.scene import aggregate_scene, scene_statistics
@@ -81,7 +81,8 @@ def test_naive_local_solver_maps_its_points_back():
     e1, e2 = (3.0, -2.0, 1.0, 0.5, 0.3), (3.5, -2.2, 0.8, 0.4, 1.2)
     pts = naive_local_intersections(e1, e2)
     assert len(pts) in (2, 4)
-    for cx, cy, a, b, t in (e1, e2):
+    for cx, cy, t, length, width in (e1, e2):
+        a, b = length / 2, width / 2
         c, s = np.cos(t), np.sin(t)
         u = (c * (pts[:, 0] - cx) + s * (pts[:, 1] - cy)) / a
         v = (-s * (pts[:, 0] - cx) + c * (pts[:, 1] - cy)) / b

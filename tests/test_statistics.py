@@ -5,10 +5,22 @@ import pytest
 import xarray as xr
 
 from proliferate.engine.simulation import Run
-from proliferate.statistics import (
+from proliferate.io import read_trajectory
+from proliferate.studies import channel, disk, local_velocity, packing
+from proliferate.studies.aggregate import (
     aggregate_channel, aggregate_disk, aggregate_local_velocity, aggregate_packing, aggregate_snapshots,
-    channel_statistics, disk_statistics, local_velocity_statistics, packing_statistics,
 )
+
+
+def _study(module):
+    """A study called as the workflow adapter calls it: from the trajectory file."""
+    return lambda path, *args, **kw: module.study(read_trajectory(path, require_complete=True), *args, **kw)
+
+
+channel_statistics = _study(channel)
+disk_statistics = _study(disk)
+local_velocity_statistics = _study(local_velocity)
+packing_statistics = _study(packing)
 
 
 @pytest.fixture(scope="module")

@@ -166,7 +166,7 @@ def test_reruns_exactly_what_a_change_affects(workdir, tmp_path):
     jobs = planned()
     assert jobs.get("fig2_channel_order_stress") == 1 and jobs.get("fig1_channel_snapshots") == 1
     assert "simulate" not in jobs and "channel_statistics" not in jobs and "aggregate_snapshots" not in jobs
-    touch("statistics.py")
+    touch("studies/channel.py")
     jobs = planned()
     assert jobs.get("channel_statistics") == 1 and "simulate" not in jobs
     touch("engine/dynamics.py")

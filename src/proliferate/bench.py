@@ -15,18 +15,20 @@ import numpy as np
 
 from .config import validate
 from .engine import dynamics as D
-from .engine.engine import model_arrays
-from .shapes import ROD, SHAPES, area, particle_length, run_geometry, width_from_aspect
+from .engine.model import C_CONTACTS, C_STEPS, N_COUNTERS, Particles, build
+from .shapes import particle_length, width_from_aspect
+from .shapes import shape as shape_of
 
 
 def dense_pack(shape, a_d, n, seed=0):
     """(x, y, theta, g, box_width, box_height, packing) for n particles."""
     rng = np.random.default_rng(seed)
-    W, rc = run_geometry(SHAPES[shape], a_d)
+    sh = shape_of(shape)
+    W, rc = sh.geometry(a_d)
     g = -np.log2(1.0 - rng.uniform(size=n) / 2.0)
     L = particle_length(g, a_d, W)
-    total_area = float(sum(area(SHAPES[shape], Li, W, rc) for Li in L))
-    hexagonal = SHAPES[shape] != ROD
+    total_area = float(sum(sh.area_of(Li, W, rc) for Li in L))
+    hexagonal = sh.hexagonal_packing
     row_h = W * (np.sqrt(3) / 2 if hexagonal else 1.0)
     # box about square, width a whole number of mean particle lengths
     box_w = np.sqrt(total_area / 0.9)
@@ -65,26 +67,27 @@ def bench_engine(shape="rod", a_d=4.0, n=10_000, steps=50, threads=0, packing=0.
                 channel_length=box_h + 40.0, step_control="fixed", dt_fixed=1e-6,
                 max_overlap=10.0, max_chord=50.0, max_particles=10 * n)
     c = validate(base)
-    ip, fp = model_arrays(c)
+    model, grid = build(c)
     cap = 2 * n + 64
     arrays = [np.zeros(cap) for _ in range(5)]
     ids = np.arange(cap, dtype=np.int64)
     for a, v in zip(arrays, (x, y, th, g, np.ones(n))):
         a[:n] = v
-    counters = np.zeros(D.N_COUNTERS, dtype=np.int64)
+    p = Particles(*arrays, ids)
+    counters = np.zeros(N_COUNTERS, dtype=np.int64)
     dt = c["dt_fixed"]
-    D.advance(n, *arrays, ids, n, 0.0, 2 * dt, ip, fp, counters)  # compile and warm up
-    contacts0 = counters[D.C_CONTACTS]
-    steps0 = counters[D.C_STEPS]
+    D.advance(n, p, n, 0.0, 2 * dt, model, grid, counters)  # compile and warm up
+    contacts0 = counters[C_CONTACTS]
+    steps0 = counters[C_STEPS]
     t0 = time.perf_counter()
-    status, n1, *_ = D.advance(n, *arrays, ids, n, 2 * dt, (2 + steps) * dt, ip, fp, counters)
+    status, n1, *_ = D.advance(n, p, n, 2 * dt, (2 + steps) * dt, model, grid, counters)
     sec = time.perf_counter() - t0
-    done = counters[D.C_STEPS] - steps0
+    done = counters[C_STEPS] - steps0
     return {
         "shape": shape, "a_d": a_d, "n_particles": n, "steps": int(done), "threads": threads,
         "seconds": sec, "particle_steps_per_second": n * done / sec,
         "ns_per_particle_step": 1e9 * sec / (n * done), "packing_fraction": phi,
-        "contacts_per_particle": float(counters[D.C_CONTACTS] - contacts0) / (done * n),
+        "contacts_per_particle": float(counters[C_CONTACTS] - contacts0) / (done * n),
         "status": int(status),
     }
 
@@ -92,6 +95,7 @@ def bench_engine(shape="rod", a_d=4.0, n=10_000, steps=50, threads=0, packing=0.
 def bench_analysis(n=10_000, seed=0):
     """Seconds per call of each analysis function on one frame of n packed rods."""
     from . import analysis as A
+    from .domains import domain
 
     x, y, th, g, box_w, box_h, _phi = dense_pack("rod", 2.0, n, seed)
     rng = np.random.default_rng(seed)
@@ -100,7 +104,7 @@ def bench_analysis(n=10_000, seed=0):
     L = (1 + g) * 2.0 * W / 2
     vx, vy = rng.normal(size=n), rng.normal(size=n)
     s = rng.normal(size=n)
-    corners = A.boxes("channel", 15.0, channel_width=box_w, channel_length=box_h)
+    corners = domain(dict(geometry="channel", channel_width=box_w, channel_length=box_h)).packing_boxes(15.0)
     areas = A.particle_areas(L, "rod", 2.0)
     r_edges = np.linspace(0, 12, 25)
     calls = {

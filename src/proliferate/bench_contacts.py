@@ -16,7 +16,9 @@ import numpy as np
 from ._numba import jit
 
 from .contacts.forces import ellipse_pair_force, rod_pair_force
-from .shapes import SHAPES, bounding_radius, particle_length, rod_corner_radius, run_geometry, width_from_aspect
+from .shapes import particle_length, width_from_aspect
+from .shapes import rod as rod_shape
+from .shapes import shape as shape_of
 
 
 def _pairs(n, a_d, seed, shape, mix="touching"):
@@ -30,9 +32,8 @@ def _pairs(n, a_d, seed, shape, mix="touching"):
         reach = 0.25 * (L[0] + L[1] + 2 * W) / 2
         d = reach * rng.uniform(0.6, 1.15, n)
     else:
-        code = SHAPES[shape]
-        _w, rc = run_geometry(code, a_d)
-        rb = np.array([[bounding_radius(code, Lk, W, rc) for Lk in row] for row in L])
+        sh = shape_of(shape)
+        rb = np.array([[sh.bounding_radius(Lk, a_d) for Lk in row] for row in L])
         d = (rb[0] + rb[1]) * np.sqrt(rng.uniform(0, 1, n))
     x = np.zeros((2, n))
     y = np.zeros((2, n))
@@ -93,7 +94,7 @@ def _bench_mix(n_pairs, seed, mix):
     results = []
     for label, a_d in (("spherocylinder", 4.0), ("rounded_rectangle", 0.75), ("rounded_rectangle", 1.5)):
         W, L, th, x, y = _pairs(n_pairs, a_d, seed, "rod", mix)
-        rc = rod_corner_radius(a_d, W)
+        rc = rod_shape.corner_radius(a_d, W)
         hx = np.maximum(L / 2 - rc, 0.0)
         hy = np.full_like(L, max(W / 2 - rc, 0.0))
         c, s = np.cos(th), np.sin(th)

@@ -5,6 +5,7 @@ import json
 import logging
 import sys
 
+from . import domains, shapes
 from .config import ConfigError, help_table, load_yaml, parse_set, validate
 
 
@@ -73,9 +74,9 @@ def build_parser():
         formatter_class=argparse.RawDescriptionHelpFormatter,
         epilog="config keys (set with --config FILE.yaml or --set key=value):\n" + help_table(),
     )
-    s.add_argument("--shape", choices=("rod", "ellipse"))
+    s.add_argument("--shape", choices=shapes.NAMES)
     s.add_argument("--aspect", type=float, help="division aspect ratio a_d")
-    s.add_argument("--geometry", choices=("channel", "disk"))
+    s.add_argument("--geometry", choices=domains.NAMES)
     s.add_argument("--seed", type=int)
     s.add_argument("--t-end", type=float, dest="t_end", help="simulated time [1/<gamma>]")
     s.add_argument("--threads", type=int, help="numba threads (0: all cores)")
@@ -86,7 +87,7 @@ def build_parser():
     s.set_defaults(func=_simulate)
 
     b = sub.add_parser("bench", help="particle-steps per second on a dense periodic box (prints JSON)")
-    b.add_argument("--shape", choices=("rod", "ellipse"), default="rod")
+    b.add_argument("--shape", choices=shapes.NAMES, default="rod")
     b.add_argument("--aspect", type=float, default=4.0)
     b.add_argument("--particles", type=int, default=10_000)
     b.add_argument("--steps", type=int, default=50)

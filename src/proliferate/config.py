@@ -6,36 +6,20 @@ the model's reduced units (MODEL.md): length with a rod's birth area equal to 1,
 mean growth times ``1/<gamma>``, friction per unit area ``zeta``.
 """
 
-import dataclasses
 import json
 import os
 
 import yaml
 
-
-class ConfigError(ValueError):
-    """A configuration key or value that is not allowed; the message names both."""
-
-
-@dataclasses.dataclass(frozen=True)
-class Param:
-    default: object
-    kind: type
-    help: str
-    unit: str = "1"
-    choices: tuple = ()
-    minimum: float | None = None
-    maximum: float | None = None
-    exclusive_minimum: bool = False
-    ours: bool = False  # a modelling choice the paper leaves open (MODEL.md "(ours)")
-
+from . import domains, shapes
+from .param import ConfigError, Param
 
 P = Param
-PARAMETERS = {
+_GENERAL = {
     # what is simulated
-    "shape": P("rod", str, "particle shape: rounded rectangle or ellipse", choices=("rod", "ellipse")),
+    "shape": P("rod", str, "particle shape: rounded rectangle or ellipse", choices=shapes.NAMES),
     "aspect": P(2.0, float, "division aspect ratio a_d (length/width at division)", minimum=0.1, maximum=20.0),
-    "geometry": P("channel", str, "domain: periodic-sided channel with open ends, or absorbing disk", choices=("channel", "disk")),
+    "geometry": P("channel", str, "domain: channel with open ends (periodic sides or walls), or absorbing disk", choices=domains.NAMES),
     "seed": P(0, int, "random seed: initial particles and every growth rate", minimum=0),
     "t_end": P(6.0, float, "simulated time to run", "1/<gamma>", minimum=0.0, exclusive_minimum=True),
     "snapshot_interval": P(0.1, float, "time between written frames", "1/<gamma>", minimum=0.0, exclusive_minimum=True),
@@ -45,15 +29,7 @@ PARAMETERS = {
     "division_angle_noise": P(0.0, float, "standard deviation of the daughters' angle kick at division", "rad", minimum=0.0, ours=True),
     "n_initial": P(4, int, "number of randomly oriented particles at t = 0", minimum=1, maximum=1000, ours=True),
     "seed_radius": P(3.0, float, "initial particles are placed in a disk of this radius at the centre (a length, not a multiple of W)", "1", minimum=0.0, exclusive_minimum=True, ours=True),
-    # domains
-    "channel_width": P(20.0, float, "channel width across (x), periodic unless channel_walls", minimum=0.0, exclusive_minimum=True),
-    "channel_length": P(30.0, float, "channel length along y; particles leaving |y| > length/2 are removed", minimum=0.0, exclusive_minimum=True),
-    "channel_walls": P(False, bool, "hard side walls at x = +-width/2 instead of periodic sides"),
-    "disk_radius": P(15.0, float, "disk radius; particles leaving r > radius are removed", minimum=0.0, exclusive_minimum=True),
     # mechanics
-    "rod_stiffness": P(1.7e5, float, "Hertz prefactor Y of the rod contact law (median overlap <= 2% W at the centre of the default channel, docs/model.md)", minimum=0.0, exclusive_minimum=True, ours=True),
-    "ellipse_stiffness": P(300.0, float, "chord-law stiffness k_e, force per chord length (median overlap <= 2% W at the centre of the default channel)", minimum=0.0, exclusive_minimum=True, ours=True),
-    "rod_contact_point": P("load_centroid", str, "where a rod contact force acts along near-parallel sides: centroid of the overlap depth, or the closest points (midpoint only if exactly parallel)", choices=("load_centroid", "closest"), ours=True),
     "friction": P(1.0, float, "substrate friction per unit area zeta (mu_t = 1/(zeta A), mu_r = 1/(zeta J))", minimum=0.0, exclusive_minimum=True, ours=True),
     # time stepping
     "integrator": P("euler", str, "explicit Euler, or Heun (second order, two force evaluations per step)", choices=("euler", "heun"), ours=True),
@@ -63,14 +39,29 @@ PARAMETERS = {
     "dt_max": P(5e-3, float, "adaptive step: largest step", "1/<gamma>", minimum=0.0, exclusive_minimum=True, ours=True),
     "dt_fixed": P(1e-4, float, "fixed step size", "1/<gamma>", minimum=0.0, exclusive_minimum=True, ours=True),
     # safety
-    "max_overlap": P(0.5, float, "stop if a rod contact's overlap 2R_c - |delta| exceeds this fraction of W", minimum=0.0, exclusive_minimum=True),
-    "max_chord": P(2.0, float, "stop if an ellipse contact's chord exceeds this multiple of W", minimum=0.0, exclusive_minimum=True),
     "max_particles": P(300_000, int, "stop if the particle count exceeds this", minimum=1),
     # running
     "checkpoint_interval": P(300.0, float, "wall-clock seconds between checkpoints", "s", minimum=0.0),
     "progress_interval": P(10.0, float, "wall-clock seconds between progress lines", "s", minimum=0.0),
     "threads": P(0, int, "numba threads (0: all cores)", minimum=0),
 }
+
+
+def _gather():
+    """The general keys, each domain's and each shape's, in the order of the docs."""
+    out = {}
+    for key, p in _GENERAL.items():
+        if key == "friction":  # mechanics: each shape's contact law first
+            for sh in shapes.SHAPES.values():
+                out.update(sh.parameters)
+        out[key] = p
+        if key == "seed_radius":
+            for d in domains.DOMAINS.values():
+                out.update(d.parameters)
+    return out
+
+
+PARAMETERS = _gather()
 
 # Keys that never change the simulated numbers (they may differ between a run and its resume).
 RUNTIME_KEYS = ("checkpoint_interval", "progress_interval", "threads")
@@ -143,35 +134,15 @@ def validate(cfg):
         raise ConfigError("config keys 'growth_rate_min'/'growth_rate_max': the minimum exceeds the maximum")
     if out["dt_max"] < out["dt_min"]:
         raise ConfigError("config keys 'dt_min'/'dt_max': dt_min exceeds dt_max")
-    _check_seed_region(out)
-    _check_channel_width(out)
+    _check_domain(out)
     return out
 
 
-def _check_channel_width(cfg):
-    """The channel's cell list needs three cells of one interaction range across."""
-    if cfg["geometry"] != "channel":
-        return
-    from .shapes import SHAPES, interaction_range
-
-    cutoff = interaction_range(SHAPES[cfg["shape"]], cfg["aspect"])
-    if cfg["channel_width"] < 3 * cutoff:
-        raise ConfigError(f"config key 'channel_width': {cfg['channel_width']:g} is too narrow; it must be at least "
-                          f"{3 * cutoff:.3g} (three interaction ranges) for {cfg['shape']}s of a_d = {cfg['aspect']:g}")
-
-
-def _check_seed_region(cfg):
-    """The initial particles are placed in a disk of radius seed_radius at the centre:
-    it must lie inside the domain, or they would start outside it."""
-    if cfg["geometry"] == "channel":
-        room = 0.5 * min(cfg["channel_width"], cfg["channel_length"])
-        where = f"half the smaller side of the channel ({cfg['channel_width']:g} x {cfg['channel_length']:g})"
-    else:
-        room = cfg["disk_radius"]
-        where = "disk_radius"
-    if cfg["seed_radius"] > room:
-        raise ConfigError(f"config key 'seed_radius': {cfg['seed_radius']:g} places particles outside the domain; "
-                          f"it must be <= {room:g} ({where})")
+def _check_domain(cfg):
+    """What the run's domain needs of the config (seed region inside it, room for the
+    cell list): each domain says (``Domain.check``)."""
+    cutoff = shapes.shape(cfg["shape"]).interaction_range(cfg["aspect"])
+    domains.domain_class(cfg["geometry"]).check(cfg, cutoff)
 
 
 def load_yaml(path):

@@ -14,6 +14,8 @@ import os
 import netCDF4
 import numpy as np
 
+from .domains import DOMAINS
+
 # Version of the file layout below; a file of another version is refused by name.
 TRAJECTORY_FORMAT = "1"
 TITLE = "proliferate trajectory"
@@ -59,6 +61,7 @@ class Trajectory:
     frames: list
     attrs: dict
     frame_variables: dict
+    source: str = "a trajectory"  # the file it was read from, for messages
 
     @property
     def config(self):
@@ -71,12 +74,13 @@ class Trajectory:
     @property
     def scene(self):
         """What drawing a frame needs besides the particles: shape, a_d, seed, geometry,
-        particle width and corner radius, and the domain's size."""
+        particle width and corner radius, and every domain key (as numbers, so that the
+        scenes of all runs have the same fields)."""
         cfg = self.config
         return {"shape": cfg["shape"], "a_d": float(cfg["aspect"]), "seed": int(cfg["seed"]),
                 "geometry": cfg["geometry"], "width": float(self.attrs["width"]),
                 "corner_radius": float(self.attrs["corner_radius"]),
-                **{k: float(cfg[k]) for k in ("channel_width", "channel_length", "disk_radius")}}
+                **{k: float(cfg[k]) for d in DOMAINS.values() for k in d.parameters}}
 
     def __len__(self):
         return len(self.frames)
@@ -164,12 +168,19 @@ def read_trajectory(path, require_complete=False):
         frames = ragged_to_frames(counts, arrays)
     except ValueError as err:
         raise TrajectoryError(f"trajectory {path}: {err}") from None
-    traj = Trajectory(time, counts, frames, attrs, frame_vars)
-    if require_complete and not traj.complete:
-        why = attrs.get("error") or "it did not finish"
-        raise TrajectoryError(f"trajectory {path} is incomplete (complete = {attrs.get('complete')!r}: {why}); "
-                              "its statistics would be silently wrong: fix the run and simulate it again")
+    traj = Trajectory(time, counts, frames, attrs, frame_vars, str(path))
+    if require_complete:
+        check_complete(traj)
     return traj
+
+
+def check_complete(traj):
+    """Raise TrajectoryError naming the run if it stopped early or never finished (its
+    statistics would be silently wrong)."""
+    if not traj.complete:
+        why = traj.attrs.get("error") or "it did not finish"
+        raise TrajectoryError(f"trajectory {traj.source} is incomplete (complete = {traj.attrs.get('complete')!r}: "
+                              f"{why}); its statistics would be silently wrong: fix the run and simulate it again")
 
 
 def write_dataset(ds, path):

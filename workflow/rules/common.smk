@@ -172,11 +172,10 @@ def run_config(wildcards):
 
 
 # Which parts of the package each stage runs (a module, or a subpackage folder).
-# Folders are globbed, so a new module in them is an input at once (the contact oracles,
-# adversarial.py and reference.py, come along: an edit there re-runs more than needed,
-# never less).
-ENGINE_SOURCES = ("__init__.py", "_numba.py", "config.py", "domains.py", "io.py", "shapes.py", "engine", "contacts")
-ANALYSIS_SOURCES = ENGINE_SOURCES + ("analysis", "growth.py", "statistics.py")
+# Folders are globbed, so a new module in them is an input at once.  The contact oracles
+# live under tests/oracles and are an input of the solver study only.
+ENGINE_SOURCES = ("__init__.py", "_numba.py", "config.py", "param.py", "io.py", "shapes", "domains", "engine", "contacts")
+ANALYSIS_SOURCES = ENGINE_SOURCES + ("analysis", "growth.py", "studies")
 PLOT_SOURCES = ("plots",)
 
 

@@ -29,7 +29,8 @@ rule sa_contacts:
     output:
         f"{SA_DIR}/contacts.nc",
     input:
-        src=package_sources(("contacts", "speed_accuracy")),
+        src=package_sources(("contacts",)),
+        oracles=sorted(glob.glob(os.path.join(workflow.basedir, "tests", "oracles", "*.py"))),
     params:
         study=SA["contacts"],
     threads: 1

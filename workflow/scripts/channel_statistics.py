@@ -1,10 +1,10 @@
-"""Thin adapter: per-run channel statistics."""
+"""Thin adapter: per-run channel study (read the trajectory, write the dataset)."""
 import logging
 
-from proliferate.statistics import channel_statistics
-from proliferate.io import write_dataset
+from proliferate.io import read_trajectory, write_dataset
+from proliferate.studies import channel
 
 logging.basicConfig(filename=snakemake.log[0], level=logging.INFO)
 a = snakemake.params.analysis
-ds = channel_statistics(snakemake.input.traj, a["steady_state_from"], a["centre_band"], a["profile_bins"])
-write_dataset(ds, snakemake.output[0])
+traj = read_trajectory(snakemake.input.traj, require_complete=True)
+write_dataset(channel.study(traj, a["steady_state_from"], a["centre_band"], a["profile_bins"]), snakemake.output[0])

@@ -8,7 +8,7 @@ from .local_velocity import (
     order_binned_sums, viscous_flux,
 )
 from .order import channel_order, director, nematic_tensor, scalar_order
-from .packing import box_packing, boxes, particle_areas
+from .packing import box_packing, particle_areas
 from .pairs import folded_angle_deg, pair_angle_histogram, touching_pairs
 from .stress import channel_centre_stress, region_stress, stress_profile
 from .trajectory import frame_velocities, lagged_pairs
@@ -19,7 +19,7 @@ __all__ = [
     "radial_flow", "channel_flow", "match_frames", "displacement",
     "touching_pairs", "folded_angle_deg", "pair_angle_histogram",
     "orientation_correlation", "pairs_within", "fit_damped_oscillation", "damped_oscillation",
-    "boxes", "box_packing", "particle_areas",
+    "box_packing", "particle_areas",
     "local_velocity_frame", "local_velocity_statistics", "viscous_flux", "binned_tail_statistics",
     "neighbourhood_sketch", "order_binned_sums",
     "lagged_pairs", "frame_velocities",

@@ -8,8 +8,21 @@ relative angle ``|phi_i - phi_j|`` is folded onto [0, 90] degrees (nematic symme
 import numpy as np
 
 from ..engine import dynamics as D
+from ..engine.model import Model, new_work
 from ..engine.neighbours import candidate_pairs, point_grid
-from ..shapes import SHAPES, run_geometry
+from ..shapes import PAIR_NONE, growth_progress
+from ..shapes import shape as shape_of
+
+
+def contact_model(shape, a_d):
+    """The engine's model reduced to what deciding contact needs (unit stiffness and
+    friction; no domain, no stepping)."""
+    sh = shape_of(shape)
+    W, rc = sh.geometry(a_d)
+    return Model(shape=sh.code, a_d=float(a_d), width=W, rc=rc, stiffness=1.0, friction=1.0, centroid=True,
+                 deep_counter=0, integrator=0, adaptive=False, dx_max=1.0, dt_min=1.0, dt_max=1.0, dt_fixed=1.0,
+                 seed=0, g_min=1.0, g_max=1.0, noise=0.0, max_measure=np.inf, max_n=0, domain=0,
+                 removal_size=0.0, wall_x=0.0, period=0.0)
 
 
 def touching_pairs(x, y, theta, length, shape, a_d, period_x=None):
@@ -17,18 +30,17 @@ def touching_pairs(x, y, theta, length, shape, a_d, period_x=None):
     y = np.ascontiguousarray(y, dtype=float)
     theta = np.ascontiguousarray(theta, dtype=float)
     n = len(x)
-    code = SHAPES[shape]
-    W, rc = run_geometry(code, a_d)
-    g = np.asarray(length, dtype=float) / (a_d * W / 2.0) - 1.0  # inverse of L(g)
-    L, c, s, hx, hy, rb, mut, mur = (np.empty(n) for _ in range(8))
-    D.particle_geometry(n, code, a_d, W, rc, 1.0, g, theta, L, c, s, hx, hy, rb, mut, mur)
-    x, x0, y0, cell, nx, ny, period = point_grid(x, y, 2 * rb.max(), period_x)
+    m = contact_model(shape, a_d)
+    g = growth_progress(length, a_d, m.width)
+    w = new_work(n)
+    D.particle_geometry(n, m, g, theta, w)
+    x, x0, y0, cell, nx, ny, period = point_grid(x, y, 2 * w.rb.max(), period_x)
     if period and nx < 3:
         raise ValueError("channel too narrow for the cell lists")
-    first, pj, pdx = candidate_pairs(n, x, y, rb, x0, y0, cell, nx, ny, period)
-    _out, kind, _m = D.pair_forces(n, code, x, y, c, s, hx, hy, rc, 1.0, True, first, pj, pdx)
+    first, pj, pdx = candidate_pairs(n, x, y, w.rb, x0, y0, cell, nx, ny, period)
+    _out, kind, _m = D.pair_forces(n, m, x, y, w, first, pj, pdx)
     pi = np.repeat(np.arange(n), np.diff(first))
-    keep = kind != D.PAIR_NONE
+    keep = kind != PAIR_NONE
     return pi[keep], pj[keep]
 
 

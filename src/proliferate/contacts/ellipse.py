@@ -467,15 +467,23 @@ def _points_on_first(x1, y1, t1, a1, b1, x2, y2, t2, a2, b2):
     return out
 
 
-def ellipse_intersections(e1, e2):
+def _semi_axes(p):
+    """(x, y, theta, a, b) of a particle tuple (x, y, theta, length, width); halving is
+    exact in binary, so nothing is lost."""
+    x, y, t, length, width = (float(v) for v in p)
+    return x, y, t, 0.5 * length, 0.5 * width
+
+
+def ellipse_crossings(p1, p2):
     """Points where two ellipse outlines cross.
 
-    ``e = (cx, cy, a, b, theta)``: centre, semi-axis ``a`` along angle ``theta``,
-    semi-axis ``b`` across.  Returns a float64 array of shape ``(k, 2)``, ``k`` in
-    {0, 2, 4}, ordered counter-clockwise along the outline of ``e1``.
+    ``p = (x, y, theta, length, width)`` as every particle of the contact API: centre,
+    axis angle, the axis ``length = 2a`` along ``theta`` and ``width = 2b`` across.
+    Returns a float64 array of shape ``(k, 2)``, ``k`` in {0, 2, 4}, ordered
+    counter-clockwise along the outline of ``p1``.
     """
-    x1, y1, a1, b1, t1 = (float(v) for v in e1)
-    x2, y2, a2, b2, t2 = (float(v) for v in e2)
+    x1, y1, t1, a1, b1 = _semi_axes(p1)
+    x2, y2, t2, a2, b2 = _semi_axes(p2)
     if min(a1, b1, a2, b2) <= 0.0:
-        raise ValueError("ellipse semi-axes must be positive")
+        raise ValueError("ellipse length and width (twice the semi-axes) must be positive")
     return _intersections_kernel(x1, y1, t1, a1, b1, x2, y2, t2, a2, b2)

@@ -35,6 +35,7 @@ from .ellipse import (
     CONTAINED_1_IN_2,
     CROSSING,
     DISJOINT,
+    _semi_axes,
     chord_midangle,
     circle_to_world_offset,
     ellipse_pair_geometry,
@@ -144,8 +145,8 @@ def _ellipse_pair_force(x1, y1, c1, s1, a1, b1, x2, y2, c2, s2, a2, b2, stiffnes
     return fx, fy, tau1, tau2, x1 + mxs / nchords, y1 + mys / nchords, total, kind, n
 
 
-def rod_force(r1, r2, stiffness, rule="load_centroid"):
-    """Force on rod 1 from rod 2, ``r = (cx, cy, theta, L, W, R_c)``.
+def rod_contact_force(r1, r2, stiffness, rule="load_centroid"):
+    """Force on rod 1 from rod 2, ``r = (x, y, theta, length, width, corner_radius)``.
 
     Returns ``(force (2,), torque1, torque2, contact_point (2,), overlap)``.
     """
@@ -161,14 +162,14 @@ def rod_force(r1, r2, stiffness, rule="load_centroid"):
     return np.array([fx, fy]), ta, tb, np.array([cx, cy]), h
 
 
-def ellipse_force(e1, e2, stiffness):
-    """Force on ellipse 1 from ellipse 2, ``e = (cx, cy, a, b, theta)``.
+def ellipse_contact_force(e1, e2, stiffness):
+    """Force on ellipse 1 from ellipse 2, ``e = (x, y, theta, length, width)``.
 
     Returns ``(force (2,), torque1, torque2, contact_point (2,), chord_length, kind)``
     with ``kind`` one of "disjoint", "crossing", "contained".
     """
-    x1, y1, a1, b1, t1 = (float(v) for v in e1)
-    x2, y2, a2, b2, t2 = (float(v) for v in e2)
+    x1, y1, t1, a1, b1 = _semi_axes(e1)
+    x2, y2, t2, a2, b2 = _semi_axes(e2)
     roots = np.empty(6)
     entering = np.empty(6, dtype=np.bool_)
     fx, fy, ta, tb, cx, cy, m, kind, _n = ellipse_pair_force(

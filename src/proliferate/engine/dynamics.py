@@ -1,7 +1,8 @@
 """Forces, overdamped motion, growth, division and removal: the numba core.
 
-State is a structure of arrays (``x, y, theta, g, gamma, ids``) of capacity ``cap`` with
-``n`` live particles.  One step:
+State is a structure of arrays (``Particles``: ``x, y, theta, g, gamma, ids``) of
+capacity ``cap`` with ``n`` live particles; the run's parameters come as the named
+records ``Model`` and ``Grid`` (``engine.model``).  One step (:func:`advance`):
 
 1. per-particle geometry (length, frame or semi-axes, bounding radius, mobilities);
 2. candidate pairs from the cell list, pair forces in parallel (each pair once, written
@@ -22,22 +23,15 @@ import numpy as np
 from numba import prange
 
 from .._numba import jit
-from ..contacts.forces import ellipse_pair_force, rod_pair_force
-from ..shapes import (
-    ROD, bounding_radius, ellipse_area, ellipse_polar_moment, particle_length, rod_area, rod_polar_moment,
+from ..domains.kernels import keeps, wrap_x
+from ..shapes import PAIR_CROSSING4, PAIR_DEEP, PAIR_NONE, particle_length
+from ..shapes import kernels as shape_kernels
+from .model import (
+    C_CONTACTS, C_CROSSING4, C_DIVISIONS, C_REMOVED, C_STEPS, C_WALL_CONTACTS, HEUN, N_COUNTERS, new_particles,
+    new_work,
 )
 from .neighbours import candidate_pairs
 from .rng import growth_rate, standard_normal
-
-# float parameters
-F_ASPECT, F_WIDTH, F_RC, F_STIFF, F_FRICTION, F_DXMAX, F_DTMIN, F_DTMAX, F_DTFIXED = range(9)
-F_GMIN, F_GMAX, F_NOISE, F_MAXMEASURE, F_X0, F_Y0, F_CELL, F_PERIOD, F_HALFLEN, F_RADIUS, F_WALLX = range(9, 20)
-N_FLOAT = 20
-# int parameters
-I_SHAPE, I_GEOMETRY, I_ADAPTIVE, I_HEUN, I_NX, I_NY, I_SEED, I_MAXN, I_CENTROID = range(9)
-N_INT = 9
-GEOM_CHANNEL = 0
-GEOM_DISK = 1
 
 # return status of advance()
 OK = 0
@@ -47,40 +41,35 @@ ERR_OVERLAP = 3
 ERR_STEP = 4
 ERR_COUNT = 5
 
-# counters (cumulative over a run)
-C_STEPS, C_CONTACTS, C_FRAME_PENETRATIONS, C_CONTAINED, C_CROSSING4, C_WALL_CONTACTS, C_DIVISIONS, C_REMOVED = range(8)
-N_COUNTERS = 8
-
-# pair kinds
-PAIR_NONE, PAIR_CONTACT, PAIR_DEEP, PAIR_CROSSING4 = 0, 1, 2, 3
-
 
 @jit(parallel=True)
-def particle_geometry(n, shape, a_d, width, rc, friction, g, th, L, c, s, hx, hy, rb, mut, mur):
-    """Length, axis, inner frame (rods) or semi-axes (ellipses: hx=a, hy=b), mobilities."""
+def _geometry_kernel(n, shape, a_d, width, rc, friction, g, th, L, c, s, hx, hy, rb, mut, mur):
     for i in prange(n):
         Li = particle_length(g[i], a_d, width)
         L[i] = Li
         c[i] = np.cos(th[i])
         s[i] = np.sin(th[i])
-        if shape == ROD:
-            hx[i] = max(0.5 * Li - rc, 0.0)
-            hy[i] = max(0.5 * width - rc, 0.0)
-            A = rod_area(Li, width, rc)
-            J = rod_polar_moment(Li, width, rc)
-        else:
-            hx[i] = 0.5 * Li
-            hy[i] = 0.5 * width
-            A = ellipse_area(Li, width)
-            J = ellipse_polar_moment(Li, width)
-        rb[i] = bounding_radius(shape, Li, width, rc)
+        hxi, hyi, A, J, rbi = shape_kernels.body(shape, Li, width, rc)
+        hx[i] = hxi
+        hy[i] = hyi
+        rb[i] = rbi
         mut[i] = 1.0 / (friction * A)
         mur[i] = 1.0 / (friction * J)
 
 
+# The parallel kernels take plain arrays, never a record: numba 0.6x loses the writes
+# of a prange loop to arrays unpacked from a named tuple of many arrays (seen here:
+# eight fields unpacked at once, all writes gone).  Records stop at these wrappers.
+
+@jit(calls_parallel=True)
+def particle_geometry(n, m, g, th, w):
+    """Length, axis, the pair kernel's half-extents, bounding radius, mobilities."""
+    _geometry_kernel(n, m.shape, m.a_d, m.width, m.rc, m.friction, g, th,
+                     w.L, w.c, w.s, w.hx, w.hy, w.rb, w.mut, w.mur)
+
+
 @jit(parallel=True)
-def pair_forces(n, shape, x, y, c, s, hx, hy, rc, stiffness, centroid, first, pj, pdx):
-    """Force of every candidate pair into its own row: (fx, fy, tau_i, tau_j, lever_i, lever_j)."""
+def _pair_kernel(n, shape, rc, stiffness, centroid, x, y, c, s, hx, hy, first, pj, pdx):
     npairs = first[n]
     out = np.zeros((npairs, 8))
     kind = np.zeros(npairs, dtype=np.int8)
@@ -95,23 +84,12 @@ def pair_forces(n, shape, x, y, c, s, hx, hy, rc, stiffness, centroid, first, pj
             for q in range(first[i], first[i + 1]):
                 j = pj[q]
                 xj = x[j] + pdx[q]
-                if shape == ROD:
-                    fx, fy, ti, tj, cx, cy, h = rod_pair_force(
-                        x[i], y[i], c[i], s[i], hx[i], hy[i], rc,
-                        xj, y[j], c[j], s[j], hx[j], hy[j], rc, stiffness, centroid,
-                    )
-                    if h > 0.0:
-                        kind[q] = PAIR_DEEP if h > 2.0 * rc else PAIR_CONTACT
-                else:
-                    fx, fy, ti, tj, cx, cy, h, ek, npts = ellipse_pair_force(
-                        x[i], y[i], c[i], s[i], hx[i], hy[i],
-                        xj, y[j], c[j], s[j], hx[j], hy[j], stiffness, roots, entering,
-                    )
-                    if ek == 1:
-                        kind[q] = PAIR_CROSSING4 if npts == 4 else PAIR_CONTACT
-                    elif ek != 0:
-                        kind[q] = PAIR_DEEP
-                if kind[q] != PAIR_NONE:
+                fx, fy, ti, tj, cx, cy, h, k = shape_kernels.pair(
+                    shape, x[i], y[i], c[i], s[i], hx[i], hy[i],
+                    xj, y[j], c[j], s[j], hx[j], hy[j], rc, stiffness, centroid, roots, entering,
+                )
+                kind[q] = k
+                if k != PAIR_NONE:
                     out[q, 0] = fx
                     out[q, 1] = fy
                     out[q, 2] = ti
@@ -124,42 +102,25 @@ def pair_forces(n, shape, x, y, c, s, hx, hy, rc, stiffness, centroid, first, pj
     return out, kind, measure
 
 
+@jit(calls_parallel=True)
+def pair_forces(n, m, x, y, w, first, pj, pdx):
+    """Force of every candidate pair into its own row: (fx, fy, tau_i, tau_j, lever_i,
+    lever_j); its kind (``shapes.PAIR_*``) and contact measure."""
+    return _pair_kernel(n, m.shape, m.rc, m.stiffness, m.centroid, x, y, w.c, w.s, w.hx, w.hy, first, pj, pdx)
+
+
 @jit()
-def wall_force(shape, xi, yi, ci, si, hx, hy, rc, stiffness, wall_x):
-    """Force (fx, torque, lever_y, overlap) from the hard side walls at x = +-wall_x."""
+def wall_force(m, xi, yi, ci, si, hx, hy):
+    """Force (fx, torque, sxx, sxy, measure) from the hard side walls at x = +-wall_x."""
     fx_tot = 0.0
     tau = 0.0
     sxx = 0.0
     sxy = 0.0
     meas = 0.0
     for side in (1.0, -1.0):
-        if shape == ROD:
-            # frame support point towards the wall; a flat side uses its midpoint
-            su = 0.0 if abs(ci) <= 1e-12 else side * np.sign(ci)
-            sv = 0.0 if abs(si) <= 1e-12 else -side * np.sign(si)
-            px = xi + su * hx * ci - sv * hy * si
-            py = yi + su * hx * si + sv * hy * ci
-            d = wall_x - side * px
-            h = rc - d
-            if h <= 0.0:
-                continue
-            f = 0.5 * stiffness * np.sqrt(rc) * h * np.sqrt(h)  # flat wall: R_eff = R_c
-            ly = py - yi
-            lx = px + side * 0.5 * d - xi
-        else:
-            a = hx
-            b = hy
-            hsup = np.sqrt(a * a * ci * ci + b * b * si * si)
-            d = wall_x - side * xi  # centre to wall along the outward normal
-            if d >= hsup:
-                continue
-            dd = max(d, -hsup)
-            chord = 2.0 * a * b * np.sqrt(hsup * hsup - dd * dd) / (hsup * hsup)
-            f = stiffness * chord
-            h = chord
-            # chord midpoint: centre + d (R diag(a^2, b^2) R^T n) / h^2, n = (side, 0)
-            ly = dd * side * (a * a - b * b) * ci * si / (hsup * hsup)
-            lx = side * dd
+        touching, f, lx, ly, h = shape_kernels.wall_side(m.shape, side, xi, yi, ci, si, hx, hy, m.rc, m.stiffness, m.wall_x)
+        if not touching:
+            continue
         fx = -side * f
         fx_tot += fx
         tau += -ly * fx
@@ -170,15 +131,12 @@ def wall_force(shape, xi, yi, ci, si, hx, hy, rc, stiffness, wall_x):
 
 
 @jit(calls_parallel=True)
-def compute_forces(n, ip, fp, x, y, L, c, s, hx, hy, rb, fx, fy, tau, sxx, syy, sxy, counters, count):
-    """Net force, torque and virial of every particle; returns (max measure, i, j)."""
-    shape = ip[I_SHAPE]
-    rc = fp[F_RC]
-    stiff = fp[F_STIFF]
-    first, pj, pdx = candidate_pairs(
-        n, x, y, rb, fp[F_X0], fp[F_Y0], fp[F_CELL], ip[I_NX], ip[I_NY], fp[F_PERIOD]
-    )
-    out, kind, measure = pair_forces(n, shape, x, y, c, s, hx, hy, rc, stiff, ip[I_CENTROID] == 1, first, pj, pdx)
+def compute_forces(n, m, grid, x, y, w, counters, count):
+    """Net force, torque and virial of every particle into ``w``; returns (largest
+    contact measure, i, j) with j = -1 for a wall."""
+    first, pj, pdx = candidate_pairs(n, x, y, w.rb, grid.x0, grid.y0, grid.cell, grid.nx, grid.ny, grid.period)
+    out, kind, measure = pair_forces(n, m, x, y, w, first, pj, pdx)
+    fx, fy, tau, sxx, syy, sxy = w.fx, w.fy, w.tau, w.sxx, w.syy, w.sxy
     for i in range(n):
         fx[i] = 0.0
         fy[i] = 0.0
@@ -212,47 +170,43 @@ def compute_forces(n, ip, fp, x, y, L, c, s, hx, hy, rb, fx, fy, tau, sxx, syy, 
             if count:
                 counters[C_CONTACTS] += 1
                 if k == PAIR_DEEP:
-                    if shape == ROD:
-                        counters[C_FRAME_PENETRATIONS] += 1
-                    else:
-                        counters[C_CONTAINED] += 1
+                    counters[m.deep_counter] += 1
                 elif k == PAIR_CROSSING4:
                     counters[C_CROSSING4] += 1
             if measure[q] > worst:
                 worst = measure[q]
                 wi = i
                 wj = j
-    wall_x = fp[F_WALLX]
-    if wall_x > 0.0:
+    if m.wall_x > 0.0:
         for i in range(n):
-            f, t, wxx, wxy, m = wall_force(shape, x[i], y[i], c[i], s[i], hx[i], hy[i], rc, stiff, wall_x)
-            if m > 0.0:
+            f, t, wxx, wxy, h = wall_force(m, x[i], y[i], w.c[i], w.s[i], w.hx[i], w.hy[i])
+            if h > 0.0:
                 fx[i] += f
                 tau[i] += t
                 sxx[i] += wxx
                 sxy[i] += wxy
                 if count:
                     counters[C_WALL_CONTACTS] += 1
-                if m > worst:
-                    worst = m
+                if h > worst:
+                    worst = h
                     wi = i
                     wj = -1
     return worst, wi, wj
 
 
 @jit(calls_parallel=True)
-def _velocities(n, ip, fp, x, y, th, g, w, counters, count):
-    """Geometry, forces and velocities at the given state; w holds the work arrays."""
-    L, c, s, hx, hy, rb, mut, mur, fx, fy, tau, sxx, syy, sxy, vx, vy, om = w
-    particle_geometry(n, ip[I_SHAPE], fp[F_ASPECT], fp[F_WIDTH], fp[F_RC], fp[F_FRICTION], g, th, L, c, s, hx, hy, rb, mut, mur)
-    worst, wi, wj = compute_forces(n, ip, fp, x, y, L, c, s, hx, hy, rb, fx, fy, tau, sxx, syy, sxy, counters, count)
+def velocities(n, m, grid, x, y, th, g, w, counters, count):
+    """Geometry, forces and velocities at the given state into ``w``; returns (speed
+    bound of the fastest outline point, its particle, largest contact measure, i, j)."""
+    particle_geometry(n, m, g, th, w)
+    worst, wi, wj = compute_forces(n, m, grid, x, y, w, counters, count)
     vmax = 0.0
     imax = -1
     for i in range(n):
-        vx[i] = mut[i] * fx[i]
-        vy[i] = mut[i] * fy[i]
-        om[i] = mur[i] * tau[i]
-        v = np.sqrt(vx[i] * vx[i] + vy[i] * vy[i]) + abs(om[i]) * rb[i]
+        w.vx[i] = w.mut[i] * w.fx[i]
+        w.vy[i] = w.mut[i] * w.fy[i]
+        w.om[i] = w.mur[i] * w.tau[i]
+        v = np.sqrt(w.vx[i] * w.vx[i] + w.vy[i] * w.vy[i]) + abs(w.om[i]) * w.rb[i]
         if not (v <= vmax):  # also catches NaN
             vmax = v
             imax = i
@@ -261,172 +215,201 @@ def _velocities(n, ip, fp, x, y, th, g, w, counters, count):
     return vmax, imax, worst, wi, wj
 
 
-@jit()
-def work_arrays(cap):
-    return (np.empty(cap), np.empty(cap), np.empty(cap), np.empty(cap), np.empty(cap),
-            np.empty(cap), np.empty(cap), np.empty(cap), np.empty(cap), np.empty(cap),
-            np.empty(cap), np.empty(cap), np.empty(cap), np.empty(cap), np.empty(cap),
-            np.empty(cap), np.empty(cap))
-
-
 @jit(calls_parallel=True)
-def snapshot_virial(n, ip, fp, x, y, th, g):
+def snapshot_virial(n, m, grid, x, y, th, g):
     """Per-particle virial (sxx, syy, sxy) of the current state."""
-    w = work_arrays(max(n, 1))
+    w = new_work(max(n, 1))
     counters = np.zeros(N_COUNTERS, dtype=np.int64)
-    _velocities(n, ip, fp, x, y, th, g, w, counters, False)
-    return w[11][:n].copy(), w[12][:n].copy(), w[13][:n].copy()
+    velocities(n, m, grid, x, y, th, g, w, counters, False)
+    return w.sxx[:n].copy(), w.syy[:n].copy(), w.sxy[:n].copy()
 
 
 @jit(calls_parallel=True)
-def largest_contact(n, ip, fp, x, y, th, g):
+def largest_contact(n, m, grid, x, y, th, g):
     """Largest contact measure of the state: rods the overlap depth, ellipses the chord
     (what max_overlap / max_chord bound)."""
-    w = work_arrays(max(n, 1))
+    w = new_work(max(n, 1))
     counters = np.zeros(N_COUNTERS, dtype=np.int64)
-    _vmax, _imax, worst, _wi, _wj = _velocities(n, ip, fp, x, y, th, g, w, counters, False)
+    _vmax, _imax, worst, _wi, _wj = velocities(n, m, grid, x, y, th, g, w, counters, False)
     return worst
 
 
+# -- the pieces of one step -------------------------------------------------------
+
+@jit()
+def first_nonfinite(n, p):
+    """Index of the first particle with a non-finite pose, or -1."""
+    for i in range(n):
+        if not (np.isfinite(p.x[i]) and np.isfinite(p.y[i]) and np.isfinite(p.theta[i])):
+            return i
+    return -1
+
+
+@jit()
+def step_size(m, vmax):
+    """(ok, dt): the adaptive step ``dx_max / v_max`` within [dt_min, dt_max] (not ok,
+    with the wanted step, below dt_min), or the fixed step."""
+    if not m.adaptive:
+        return True, m.dt_fixed
+    dt = m.dt_max
+    if vmax > 0.0:
+        want = m.dx_max / vmax
+        if want < m.dt_min:
+            return False, want
+        dt = min(want, dt)
+    return True, dt
+
+
+@jit()
+def wrap_all(n, x, period):
+    """Positions into one period across (no-op without a period)."""
+    if period > 0.0:
+        for i in range(n):
+            x[i] = wrap_x(x[i], period)
+
+
+@jit()
+def euler_move(n, p, w, dt):
+    for i in range(n):
+        p.x[i] += dt * w.vx[i]
+        p.y[i] += dt * w.vy[i]
+        p.theta[i] += dt * w.om[i]
+
+
 @jit(calls_parallel=True)
-def advance(n, x, y, th, g, gam, ids, next_id, t, t_target, ip, fp, counters):
-    """Step from ``t`` until ``t_target`` (reached exactly) or until something stops it.
+def heun_move(n, p, m, grid, w, w2, pred, dt, last, counters):
+    """Heun's predictor-corrector move; returns (status, dt, last, i, value).
+
+    A contact that forms during the step is invisible to the start-of-step velocity
+    but dominates the corrector: the step is rejected and shrunk until the predicted
+    velocity moves nothing more than 2 dx_max.
+    """
+    while True:
+        for i in range(n):
+            pred.x[i] = p.x[i] + dt * w.vx[i]
+            pred.y[i] = p.y[i] + dt * w.vy[i]
+            pred.theta[i] = p.theta[i] + dt * w.om[i]
+            pred.g[i] = p.g[i] + dt * p.gamma[i]
+        wrap_all(n, pred.x, m.period)
+        vmax2, imax2, _w, _i, _j = velocities(n, m, grid, pred.x, pred.y, pred.theta, pred.g, w2, counters, False)
+        if vmax2 != vmax2 or vmax2 == np.inf:
+            return ERR_NONFINITE, dt, last, imax2, vmax2
+        if not m.adaptive or vmax2 * dt <= 2.0 * m.dx_max:
+            break
+        dt = m.dx_max / vmax2
+        if dt < m.dt_min:
+            return ERR_STEP, dt, last, imax2, dt
+        last = False
+    for i in range(n):
+        p.x[i] += 0.5 * dt * (w.vx[i] + w2.vx[i])
+        p.y[i] += 0.5 * dt * (w.vy[i] + w2.vy[i])
+        p.theta[i] += 0.5 * dt * (w.om[i] + w2.om[i])
+    return OK, dt, last, -1, 0.0
+
+
+@jit()
+def grow(n, p, dt):
+    for i in range(n):
+        p.g[i] += dt * p.gamma[i]
+
+
+@jit()
+def remove_outside(n, p, m, counters):
+    """Drop the particles that left the domain (stable compaction keeps the order
+    deterministic); returns the new count."""
+    k = 0
+    for i in range(n):
+        if keeps(m.domain, p.x[i], p.y[i], m.removal_size):
+            if k != i:
+                p.x[k] = p.x[i]
+                p.y[k] = p.y[i]
+                p.theta[k] = p.theta[i]
+                p.g[k] = p.g[i]
+                p.gamma[k] = p.gamma[i]
+                p.ids[k] = p.ids[i]
+            k += 1
+    counters[C_REMOVED] += n - k
+    return k
+
+
+@jit()
+def divide(n, next_id, p, m, counters):
+    """Divide every particle with g >= 1: daughters at r +- (L/4) n, same angle (plus the
+    optional kick), g = 0, new ids and growth rates; returns (n, next_id)."""
+    n_before = n
+    for i in range(n_before):
+        if p.g[i] < 1.0:
+            continue
+        Li = particle_length(p.g[i], m.a_d, m.width)
+        cx = np.cos(p.theta[i])
+        sx = np.sin(p.theta[i])
+        k = n
+        p.x[k] = p.x[i] - 0.25 * Li * cx
+        p.y[k] = p.y[i] - 0.25 * Li * sx
+        p.x[i] = p.x[i] + 0.25 * Li * cx
+        p.y[i] = p.y[i] + 0.25 * Li * sx
+        p.theta[k] = p.theta[i]
+        p.ids[i] = next_id
+        p.ids[k] = next_id + 1
+        next_id += 2
+        if m.noise > 0.0:
+            p.theta[k] += m.noise * standard_normal(m.seed, p.ids[k])
+            p.theta[i] += m.noise * standard_normal(m.seed, p.ids[i])
+        p.g[i] = 0.0
+        p.g[k] = 0.0
+        p.gamma[i] = growth_rate(m.seed, p.ids[i], m.g_min, m.g_max)
+        p.gamma[k] = growth_rate(m.seed, p.ids[k], m.g_min, m.g_max)
+        n += 1
+        counters[C_DIVISIONS] += 1
+    return n, next_id
+
+
+@jit(calls_parallel=True)
+def advance(n, p, next_id, t, t_target, m, grid, counters):
+    """Step from ``t`` until ``t_target`` (reached exactly) or until something stops it:
+    checks, velocities, step size, move (Euler or Heun), growth, wrap, removal,
+    division.
 
     Returns ``(status, n, next_id, t, info_i, info_j, info_value)``; on an error the
     state is that of the start of the failing step and ``info_*`` name the particles
     (array indices) and the offending value.
     """
-    cap = x.shape[0]
-    geometry = ip[I_GEOMETRY]
-    adaptive = ip[I_ADAPTIVE] == 1
-    heun = ip[I_HEUN] == 1
-    seed = ip[I_SEED]
-    max_n = ip[I_MAXN]
-    a_d = fp[F_ASPECT]
-    width = fp[F_WIDTH]
-    period = fp[F_PERIOD]
-    w = work_arrays(cap)
-    vx = w[14]
-    vy = w[15]
-    om = w[16]
-    if heun:
-        w2 = work_arrays(cap)
-        xp = np.empty(cap)
-        yp = np.empty(cap)
-        thp = np.empty(cap)
-        gp = np.empty(cap)
+    cap = p.x.shape[0]
+    heun = m.integrator == HEUN
+    spare = cap if heun else 1
+    w = new_work(cap)
+    w2 = new_work(spare)
+    pred = new_particles(spare)
     while t < t_target:
         if 2 * n + 2 > cap:
             return NEED_CAPACITY, n, next_id, t, -1, -1, 0.0
-        for i in range(n):
-            if not (np.isfinite(x[i]) and np.isfinite(y[i]) and np.isfinite(th[i])):
-                return ERR_NONFINITE, n, next_id, t, i, -1, np.nan
-        vmax, imax, worst, wi, wj = _velocities(n, ip, fp, x, y, th, g, w, counters, True)
+        bad = first_nonfinite(n, p)
+        if bad >= 0:
+            return ERR_NONFINITE, n, next_id, t, bad, -1, np.nan
+        vmax, imax, worst, wi, wj = velocities(n, m, grid, p.x, p.y, p.theta, p.g, w, counters, True)
         if vmax != vmax or vmax == np.inf:
             return ERR_NONFINITE, n, next_id, t, imax, -1, vmax
-        if worst > fp[F_MAXMEASURE]:
+        if worst > m.max_measure:
             return ERR_OVERLAP, n, next_id, t, wi, wj, worst
-        if adaptive:
-            dt = fp[F_DTMAX]
-            if vmax > 0.0:
-                want = fp[F_DXMAX] / vmax
-                if want < fp[F_DTMIN]:
-                    return ERR_STEP, n, next_id, t, imax, -1, want
-                dt = min(want, dt)
-        else:
-            dt = fp[F_DTFIXED]
+        ok, dt = step_size(m, vmax)
+        if not ok:
+            return ERR_STEP, n, next_id, t, imax, -1, dt
         last = t + dt >= t_target
         if last:
             dt = t_target - t
         if heun:
-            while True:
-                for i in range(n):
-                    xp[i] = x[i] + dt * vx[i]
-                    yp[i] = y[i] + dt * vy[i]
-                    thp[i] = th[i] + dt * om[i]
-                    gp[i] = g[i] + dt * gam[i]
-                if period > 0.0:
-                    for i in range(n):
-                        xp[i] -= period * np.floor(xp[i] / period + 0.5)
-                vmax2, imax2, _w, _i, _j = _velocities(n, ip, fp, xp, yp, thp, gp, w2, counters, False)
-                if vmax2 != vmax2 or vmax2 == np.inf:
-                    return ERR_NONFINITE, n, next_id, t, imax2, -1, vmax2
-                # A contact that forms during the step is invisible to the start-of-step
-                # velocity but dominates the corrector: reject and shrink the step until
-                # the predicted velocity moves nothing more than 2 dx_max.
-                if not adaptive or vmax2 * dt <= 2.0 * fp[F_DXMAX]:
-                    break
-                dt = fp[F_DXMAX] / vmax2
-                if dt < fp[F_DTMIN]:
-                    return ERR_STEP, n, next_id, t, imax2, -1, dt
-                last = False
-            vx2 = w2[14]
-            vy2 = w2[15]
-            om2 = w2[16]
-            for i in range(n):
-                x[i] += 0.5 * dt * (vx[i] + vx2[i])
-                y[i] += 0.5 * dt * (vy[i] + vy2[i])
-                th[i] += 0.5 * dt * (om[i] + om2[i])
+            status, dt, last, i, val = heun_move(n, p, m, grid, w, w2, pred, dt, last, counters)
+            if status != OK:
+                return status, n, next_id, t, i, -1, val
         else:
-            for i in range(n):
-                x[i] += dt * vx[i]
-                y[i] += dt * vy[i]
-                th[i] += dt * om[i]
-        for i in range(n):
-            g[i] += dt * gam[i]
+            euler_move(n, p, w, dt)
+        grow(n, p, dt)
         t = t_target if last else t + dt
         counters[C_STEPS] += 1
-        # periodic wrap into [-period/2, period/2)
-        if period > 0.0:
-            for i in range(n):
-                x[i] -= period * np.floor(x[i] / period + 0.5)
-        # removal at open boundaries (stable compaction keeps the order deterministic)
-        m = 0
-        for i in range(n):
-            if geometry == GEOM_CHANNEL:
-                keep = abs(y[i]) <= fp[F_HALFLEN]
-            else:
-                keep = x[i] * x[i] + y[i] * y[i] <= fp[F_RADIUS] * fp[F_RADIUS]
-            if keep:
-                if m != i:
-                    x[m] = x[i]
-                    y[m] = y[i]
-                    th[m] = th[i]
-                    g[m] = g[i]
-                    gam[m] = gam[i]
-                    ids[m] = ids[i]
-                m += 1
-        counters[C_REMOVED] += n - m
-        n = m
-        # division: daughters at r +- (L/4) n, same angle (plus optional kick), g = 0
-        n_before = n
-        for i in range(n_before):
-            if g[i] < 1.0:
-                continue
-            Li = particle_length(g[i], a_d, width)
-            cx = np.cos(th[i])
-            sx = np.sin(th[i])
-            k = n
-            x[k] = x[i] - 0.25 * Li * cx
-            y[k] = y[i] - 0.25 * Li * sx
-            x[i] = x[i] + 0.25 * Li * cx
-            y[i] = y[i] + 0.25 * Li * sx
-            th[k] = th[i]
-            ids[i] = next_id
-            ids[k] = next_id + 1
-            next_id += 2
-            if fp[F_NOISE] > 0.0:
-                th[k] += fp[F_NOISE] * standard_normal(seed, ids[k])
-                th[i] += fp[F_NOISE] * standard_normal(seed, ids[i])
-            g[i] = 0.0
-            g[k] = 0.0
-            gam[i] = growth_rate(seed, ids[i], fp[F_GMIN], fp[F_GMAX])
-            gam[k] = growth_rate(seed, ids[k], fp[F_GMIN], fp[F_GMAX])
-            n += 1
-            counters[C_DIVISIONS] += 1
-        if period > 0.0:
-            for i in range(n):
-                x[i] -= period * np.floor(x[i] / period + 0.5)
-        if n > max_n:
+        wrap_all(n, p.x, m.period)
+        n = remove_outside(n, p, m, counters)
+        n, next_id = divide(n, next_id, p, m, counters)
+        wrap_all(n, p.x, m.period)
+        if n > m.max_n:
             return ERR_COUNT, n, next_id, t, -1, -1, float(n)
     return OK, n, next_id, t, -1, -1, 0.0

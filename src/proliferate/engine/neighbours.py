@@ -12,6 +12,7 @@ import numpy as np
 from numba import prange
 
 from .._numba import jit
+from ..domains.kernels import wrap_x
 
 
 def point_grid(x, y, cell, period_x=None):
@@ -24,7 +25,7 @@ def point_grid(x, y, cell, period_x=None):
     x = np.ascontiguousarray(x, dtype=np.float64)
     y = np.ascontiguousarray(y, dtype=np.float64)
     if period_x:
-        x = x - period_x * np.floor(x / period_x + 0.5)
+        x = wrap_x(x, float(period_x))
         nx = int(np.floor(period_x / cell))
         cell, x0, period = (period_x / nx if nx else period_x), -period_x / 2, float(period_x)
     else:

@@ -28,6 +28,7 @@ from ..config import physics_json
 from ..io import PARTICLE_VARIABLES, write_trajectory
 from ..shapes import particle_length
 from . import dynamics as D
+from .model import C_STEPS, COUNTERS
 from .engine import Engine, SimulationError, State, initial_state
 
 log = logging.getLogger("proliferate")
@@ -64,7 +65,7 @@ class Run:
         sxx, syy, sxy = self.engine.virial(st)
         return {
             "time": k * self.cfg["snapshot_interval"],
-            "steps": int(self.counters[D.C_STEPS]),
+            "steps": int(self.counters[C_STEPS]),
             "id": st.live("ids").copy(),
             "x": st.live("x").copy(),
             "y": st.live("y").copy(),
@@ -146,10 +147,7 @@ class Run:
             "width": self.engine.width,
             "corner_radius": self.engine.corner_radius,
         }
-        for name, idx in (("n_steps", D.C_STEPS), ("n_contacts", D.C_CONTACTS),
-                          ("n_frame_penetrations", D.C_FRAME_PENETRATIONS), ("n_contained", D.C_CONTAINED),
-                          ("n_crossing4", D.C_CROSSING4), ("n_wall_contacts", D.C_WALL_CONTACTS),
-                          ("n_divisions", D.C_DIVISIONS), ("n_removed", D.C_REMOVED)):
+        for idx, name in enumerate(COUNTERS):
             attrs[name] = np.int64(self.counters[idx])
         particles = {name: data[name] for name in PARTICLE_VARIABLES}
         frame_vars = {"steps": (data["steps"], "cumulative number of time steps", "1")}
@@ -193,7 +191,7 @@ class Run:
         interval = cfg["snapshot_interval"]
         wall0 = time.monotonic()
         last_progress = last_ckpt = wall0
-        sim0, steps0 = st.t, self.counters[D.C_STEPS]
+        sim0, steps0 = st.t, self.counters[C_STEPS]
         work0 = 0.0
         while k < self.n_frames - 1:
             status, ii, jj, val, work = self.engine.advance(st, (k + 1) * interval)
@@ -207,7 +205,7 @@ class Run:
             self._buffer.append(self._frame(st, k))
             now = time.monotonic()
             if now - last_progress >= cfg["progress_interval"] or k == self.n_frames - 1:
-                self._progress(st, k, now - wall0, st.t - sim0, self.counters[D.C_STEPS] - steps0, work0)
+                self._progress(st, k, now - wall0, st.t - sim0, self.counters[C_STEPS] - steps0, work0)
                 last_progress = now
             if now - last_ckpt >= cfg["checkpoint_interval"] and k < self.n_frames - 1:
                 self._checkpoint(st, k)

@@ -9,9 +9,10 @@ import logging
 import numpy as np
 from matplotlib.animation import FuncAnimation, PillowWriter
 
+from ..domains import domain
 from ..io import read_trajectory
 from .common import plt
-from .fig1 import colour_wheel, draw_snapshot, snapshot_title
+from .drawing import colour_wheel, draw_snapshot, snapshot_title
 
 log = logging.getLogger("proliferate")
 
@@ -26,7 +27,7 @@ def animate_run(path, out, every=1, fps=12, dpi=80):
     picked = list(range(0, len(traj.frames), every))
     if picked[-1] != len(traj.frames) - 1:
         picked.append(len(traj.frames) - 1)  # always end on the last frame
-    tall = meta["geometry"] == "channel"
+    tall = not domain(meta).radial
     fig = plt.figure(figsize=(3.6, 5.0) if tall else (5.0, 4.4))
     ax = fig.add_axes([0.02, 0.02, 0.76, 0.9])
     colour_wheel(fig, [0.8, 0.42, 0.18, 0.16])

@@ -13,7 +13,7 @@ import xarray as xr
 
 from ..analysis.correlation import damped_oscillation
 from .common import SHAPE_STYLE, aspect_axis, plt, save_figure, seed_mean_and_spread
-from .fig1 import colour_wheel, draw_snapshot, snapshot_runs, snapshot_title
+from .drawing import colour_wheel, draw_snapshot, snapshot_runs, snapshot_title
 
 
 def figure3(disk_nc, snapshots_nc, stem):

@@ -15,7 +15,7 @@ import numpy as np
 import xarray as xr
 
 from .common import SHAPE_STYLE, aspect_axis, plt, save_figure
-from .fig1 import draw_particles
+from .drawing import draw_particles
 
 COMPONENT_STYLE = {"v_par_sq": ("tab:green", r"$v_\parallel$"), "v_perp_sq": ("tab:purple", r"$v_\perp$")}
 SUBSET_STYLE = {"low10": "--", "top1": "-"}

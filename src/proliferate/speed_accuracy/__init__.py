@@ -4,7 +4,7 @@ all into ``results/speed_accuracy/``.
 
 - ``integrators``: time stepping (fixed, adaptive, Euler, Heun) and stiffness, as error
   against wall time per simulated lifetime on one shared colony state;
-- ``contacts``: ellipse intersection solvers, failure rate per adversarial category
+- ``tests/oracles/solver_study.py`` (with the oracles it judges by): ellipse intersection solvers, failure rate per adversarial category
   against time per pair;
 - ``scaling``: cost per particle-step against N (neighbour search and forces);
 - ``scene``: how each figure's quantities depend on domain size and run length.

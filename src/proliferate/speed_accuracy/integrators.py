@@ -20,6 +20,7 @@ from ..config import validate
 from ..engine import dynamics as D
 from ..engine import Engine, initial_state
 from ..shapes import particle_length
+from ..shapes import shape as shape_of
 
 OBSERVABLES = ("Q_yy", "stress_anisotropy", "packing_fraction", "max_overlap")
 log = logging.getLogger("proliferate")
@@ -135,7 +136,7 @@ def integrator_study(scene, methods, reference, t_start, duration, band, stiffne
 
 
 def _stiffness_scan(base, st0, duration, band, factors):
-    key = "rod_stiffness" if base["shape"] == "rod" else "ellipse_stiffness"
+    key = shape_of(base["shape"]).stiffness_key
     rows = [_measure(dict(base, **{key: base[key] * f}), st0, duration, band) for f in factors]
     data = {"stiffness_seconds_per_lifetime": ("stiffness_factor", [r[0] for r in rows], {"units": "s"}),
             "stiffness_steps_per_lifetime": ("stiffness_factor", [r[1] for r in rows], {"units": "1"}),

@@ -16,15 +16,16 @@ Channel quantities carry their standard deviation over the window's frames
 import numpy as np
 import xarray as xr
 
+from ..domains import domain
 from ..io import read_trajectory
-from ..statistics import channel_statistics, disk_statistics
+from ..studies import channel, disk
 
 QUANTITIES = {"channel": ("Q_yy", "stress_anisotropy", "dvy_dy"), "disk": ("v_dev", "xi_global", "decay_length")}
 SIZE_KEY = {"channel": "channel_width", "disk": "disk_radius"}
 
 
-def _channel_window(path, end, span, band):
-    ds = channel_statistics(path, t_min=end - span, band=band)
+def _channel_window(traj, end, span, band):
+    ds = channel.study(traj, t_min=end - span, band=band)
     sel = ds["time"] <= end + 1e-9
     q = ds["Q_yy_t"].where(sel, drop=True).values
     aniso = (ds["sigma_xx_t"] / ds["sigma_yy_t"]).where(sel, drop=True).values
@@ -33,8 +34,8 @@ def _channel_window(path, end, span, band):
             {"Q_yy": q.std(), "stress_anisotropy": aniso.std(), "dvy_dy": np.nan})
 
 
-def _disk_window(path, end, span):
-    ds = disk_statistics(path, t_min=end - span, t_max=end)
+def _disk_window(traj, end, span):
+    ds = disk.study(traj, t_min=end - span, t_max=end)
     resolved = bool(ds["corr_resolved"]) if "corr_resolved" in ds else True
     decay = 1.0 / float(ds["corr_omega"] * ds["corr_mu"]) if resolved else np.nan
     means = {"v_dev": float(ds["v_dev"]), "xi_global": float(ds["xi_global"]), "decay_length": decay}
@@ -44,14 +45,14 @@ def _disk_window(path, end, span):
 def scene_statistics(path, window_ends, span, band):
     """Dataset over ``window_end`` for one run: mean (and, in the channel, time std)
     of each quantity of its geometry."""
-    traj = read_trajectory(path)
+    traj = read_trajectory(path, require_complete=True)  # once, for every window
     cfg = traj.config
     geometry = cfg["geometry"]
     names = QUANTITIES[geometry]
     means = {q: [] for q in names}
     stds = {q: [] for q in names}
     for end in window_ends:
-        m, sd = _channel_window(path, end, span, band) if geometry == "channel" else _disk_window(path, end, span)
+        m, sd = _disk_window(traj, end, span) if domain(cfg).radial else _channel_window(traj, end, span, band)
         for q in names:
             means[q].append(m[q])
             stds[q].append(sd[q])

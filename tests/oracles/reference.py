@@ -12,8 +12,9 @@ DPS = 60
 
 
 def _points_on_first(e1, e2):
-    x1, y1, a1, b1, t1 = (mp.mpf(v) for v in e1)
-    x2, y2, a2, b2, t2 = (mp.mpf(v) for v in e2)
+    x1, y1, t1, L1, W1 = (mp.mpf(v) for v in e1)
+    x2, y2, t2, L2, W2 = (mp.mpf(v) for v in e2)
+    a1, b1, a2, b2 = L1 / 2, W1 / 2, L2 / 2, W2 / 2  # particles (x, y, theta, length, width)
     c1, s1 = mp.cos(t1), mp.sin(t1)
     phi = t2 - t1
     ux, uy = mp.cos(phi), mp.sin(phi)
@@ -97,9 +98,14 @@ def stable_count(e1, e2, count):
         return all(len(_points_on_first(p1, p2)) == count for p1, p2 in ulp_neighbours(e1, e2))
 
 
+def size_of(e1, e2):
+    """The larger semi-axis of a pair of particles (x, y, theta, length, width)."""
+    return 0.5 * max(e1[3], e1[4], e2[3], e2[4])
+
+
 def poking_chord(points, e1, e2):
     """Chord of a two-point pair relative to the larger ellipse's size."""
-    return float(np.hypot(*(points[1] - points[0]))) / max(e1[2], e1[3], e2[2], e2[3])
+    return float(np.hypot(*(points[1] - points[0]))) / size_of(e1, e2)
 
 
 def _match_error(ours, ref):
@@ -127,7 +133,7 @@ def evaluate_case(e1, e2, solver, rng=None, reference=None):
     ``points_ok``.
     """
     ref = as_float(reference_points(e1, e2)) if reference is None else reference
-    size = max(e1[2], e1[3], e2[2], e2[3])
+    size = size_of(e1, e2)
     pos = max(abs(e1[0]), abs(e1[1]), abs(e2[0]), abs(e2[1]))
     ours = np.asarray(solver(e1, e2), dtype=float).reshape(-1, 2)
     exempt = min(_shortest_chord(ref), _shortest_chord(ours)) < 1e-7 * size

@@ -1,11 +1,14 @@
 """Ellipse intersection solvers: failure rate per adversarial category against time per pair.
 
-Solvers: the robust kernel (``ellipse_intersections``), the textbook quartic in world
+It lives with the oracles it judges by (``tests/oracles``, not the runtime package);
+the workflow's ``sa_contacts`` rule imports it from here.
+
+Solvers: the robust kernel (``ellipse_crossings``), the textbook quartic in world
 coordinates (``naive_intersections``) and a cheaper fix of it, the same quartic in the
 frame of the first ellipse (``naive_local_intersections``: translating and rotating first
 removes the cancellation far from the origin but keeps the quartic's ill-conditioning
 near tangency). Each case is judged against the 60-digit reference
-(:mod:`proliferate.contacts.reference`): a failure is an odd count, a wrong count (unless
+(``oracles.reference``): a failure is an odd count, a wrong count (unless
 a chord below 1e-7 of the size exists) or a point off by more than 16x its one-ulp spread.
 """
 
@@ -14,24 +17,25 @@ import time
 import numpy as np
 import xarray as xr
 
-from ..contacts import ellipse_intersections
-from ..contacts.adversarial import CATEGORIES, generate_cases, naive_intersections
+from proliferate.contacts import ellipse_crossings
+
+from .adversarial import CATEGORIES, generate_cases, naive_intersections
 
 
 def naive_local_intersections(e1, e2):
     """The naive quartic solved in the frame of ellipse 1 (centre at the origin, axes
     along x and y), its points mapped back."""
-    cx, cy, a1, b1, t1 = e1
+    cx, cy, t1, L1, W1 = e1
     c, s = np.cos(t1), np.sin(t1)
     dx, dy = e2[0] - cx, e2[1] - cy
-    local2 = (c * dx + s * dy, -s * dx + c * dy, e2[2], e2[3], e2[4] - t1)
-    pts = naive_intersections((0.0, 0.0, a1, b1, 0.0), local2)
+    local2 = (c * dx + s * dy, -s * dx + c * dy, e2[2] - t1, e2[3], e2[4])
+    pts = naive_intersections((0.0, 0.0, 0.0, L1, W1), local2)
     if len(pts) == 0:
         return pts
     return np.column_stack([cx + c * pts[:, 0] - s * pts[:, 1], cy + s * pts[:, 0] + c * pts[:, 1]])
 
 
-SOLVERS = {"robust": ellipse_intersections, "naive": naive_intersections, "naive_local": naive_local_intersections}
+SOLVERS = {"robust": ellipse_crossings, "naive": naive_intersections, "naive_local": naive_local_intersections}
 FAILURES = ("odd", "count", "points")
 
 
@@ -52,13 +56,13 @@ def contact_study(n_cases=40, seed=11, categories=CATEGORIES):
     """Dataset over (solver, category): ``failures`` by kind, ``failure_rate``,
     ``ns_per_call``; ``cases`` per category."""
     categories = list(categories)
-    from ..contacts.reference import as_float, evaluate_case, reference_points  # mpmath: only here
+    from .reference import as_float, evaluate_case, reference_points  # mpmath: only here
 
     rng = np.random.default_rng(0)
     names = list(SOLVERS)
     fails = np.zeros((len(names), len(categories), len(FAILURES)))
     ns = np.zeros((len(names), len(categories)))
-    ellipse_intersections(*generate_cases("generic", 1, seed=0)[0])  # compile outside the timing
+    ellipse_crossings(*generate_cases("generic", 1, seed=0)[0])  # compile outside the timing
     for c, cat in enumerate(categories):
         cases = generate_cases(cat, n_cases, seed=seed)
         refs = [as_float(reference_points(e1, e2)) for e1, e2 in cases]

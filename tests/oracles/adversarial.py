@@ -1,8 +1,10 @@
 """Adversarial ellipse pairs and the naive quartic solver they defeat.
 
 Used by the tests (against a high-precision reference) and by the speed/accuracy study
-(failure rate per category against nanoseconds per pair).  An ellipse is
-``(cx, cy, a, b, theta)`` as in :func:`proliferate.contacts.ellipse_intersections`.
+(failure rate per category against nanoseconds per pair).  The cases come out as the
+contact API takes particles, ``(x, y, theta, length, width)``
+(:func:`proliferate.contacts.ellipse_crossings`); inside, the generators think in
+semi-axes ``(cx, cy, a, b, theta)`` (``semi_axes`` / ``particle`` convert, exactly).
 """
 
 import numpy as np
@@ -21,6 +23,18 @@ CATEGORIES = (
     "daughters_grown",  # ... grown by up to 1e-8
     "generic",
 )
+
+
+def particle(e):
+    """(x, y, theta, length, width) of semi-axes form (cx, cy, a, b, theta)."""
+    cx, cy, a, b, t = (float(v) for v in e)
+    return cx, cy, t, 2.0 * a, 2.0 * b
+
+
+def semi_axes(p):
+    """(cx, cy, a, b, theta) of a particle tuple (x, y, theta, length, width)."""
+    x, y, t, length, width = (float(v) for v in p)
+    return x, y, 0.5 * length, 0.5 * width, t
 
 
 def _rot(t):
@@ -162,7 +176,7 @@ def generate_cases(category, n, seed=0):
             e2 = (p2[0], p2[1], half * grow, w / 2, theta)
         else:
             e1, e2 = _generic(rng)
-        cases.append((tuple(float(v) for v in e1), tuple(float(v) for v in e2)))
+        cases.append((particle(e1), particle(e2)))
     return cases
 
 
@@ -190,8 +204,8 @@ def naive_intersections(e1, e2, imag_tol=1e-8):
     tangency, far from the origin, for nearly identical ellipses and when two points
     share an x coordinate; kept as the baseline the robust kernel is measured against.
     """
-    a1, b1, c1, d1, e1_, f1 = _conic(e1)
-    a2, b2, c2, d2, e2_, f2 = _conic(e2)
+    a1, b1, c1, d1, e1_, f1 = _conic(semi_axes(e1))
+    a2, b2, c2, d2, e2_, f2 = _conic(semi_axes(e2))
     P = np.polynomial.polynomial
     # as polynomials in x: A y^2 + B(x) y + C(x)
     A1, B1, C1 = np.array([c1]), np.array([e1_, b1]), np.array([f1, d1, a1])

@@ -1,0 +1,86 @@
+"""Ellipses: semi-axes L/2 and W/2 (MODEL.md, Shapes), pushed apart by the chord law
+(``contacts.ellipse``, ``contacts.forces``).  Area ``pi L W / 4``; the pair kernel takes
+the semi-axes as its half-extents (``hx = a = L/2``, ``hy = b = W/2``).
+"""
+
+import numpy as np
+
+from .._numba import jit
+from ..contacts.ellipse import CROSSING
+from ..contacts.forces import ellipse_pair_force
+from ..param import Param as P
+from .common import PAIR_CONTACT, PAIR_CROSSING4, PAIR_DEEP, PAIR_NONE, Shape
+
+CODE = 1
+
+PARAMETERS = {
+    "ellipse_stiffness": P(300.0, float, "chord-law stiffness k_e, force per chord length (median overlap <= 2% W at the centre of the default channel)", minimum=0.0, exclusive_minimum=True, ours=True),
+    "max_chord": P(2.0, float, "stop if an ellipse contact's chord exceeds this multiple of W", minimum=0.0, exclusive_minimum=True),
+}
+
+
+@jit()
+def corner_radius(a_d, width):
+    return 0.0
+
+
+@jit()
+def area(length, width, rc):
+    return np.pi * length * width / 4.0
+
+
+@jit()
+def polar_moment(length, width, rc):
+    return area(length, width, rc) * (length * length + width * width) / 16.0
+
+
+@jit()
+def body(length, width, rc):
+    """(a, b, A, J, r_b): semi-axes, area, polar moment, bounding radius."""
+    return 0.5 * length, 0.5 * width, area(length, width, rc), polar_moment(length, width, rc), 0.5 * max(length, width)
+
+
+@jit()
+def pair(x1, y1, c1, s1, a1, b1, x2, y2, c2, s2, a2, b2, rc, stiffness, centroid, roots, entering):
+    """Chord-law contact of two ellipses: (fx, fy, tau1, tau2, cx, cy, total chord,
+    kind); deep when one is contained in the other."""
+    fx, fy, t1, t2, cx, cy, h, ek, npts = ellipse_pair_force(
+        x1, y1, c1, s1, a1, b1, x2, y2, c2, s2, a2, b2, stiffness, roots, entering,
+    )
+    kind = PAIR_NONE
+    if ek == CROSSING:
+        kind = PAIR_CROSSING4 if npts == 4 else PAIR_CONTACT
+    elif ek != 0:
+        kind = PAIR_DEEP
+    return fx, fy, t1, t2, cx, cy, h, kind
+
+
+@jit()
+def wall_side(side, xi, yi, ci, si, a, b, rc, stiffness, wall_x):
+    """Chord law against the flat wall at x = side * wall_x: (touching, force magnitude,
+    lever x, lever y, chord)."""
+    hsup = np.sqrt(a * a * ci * ci + b * b * si * si)
+    d = wall_x - side * xi  # centre to wall along the outward normal
+    if d >= hsup:
+        return False, 0.0, 0.0, 0.0, 0.0
+    dd = max(d, -hsup)
+    chord = 2.0 * a * b * np.sqrt(hsup * hsup - dd * dd) / (hsup * hsup)
+    # chord midpoint: centre + d (R diag(a^2, b^2) R^T n) / h^2, n = (side, 0)
+    ly = dd * side * (a * a - b * b) * ci * si / (hsup * hsup)
+    return True, stiffness * chord, side * dd, ly, chord
+
+
+def outline(x, y, theta, length, width, rc=0.0, n=24):
+    """Polygon (n, 2) of the ellipse outline."""
+    t = np.linspace(0, 2 * np.pi, n, endpoint=False)
+    px, py = 0.5 * length * np.cos(t), 0.5 * width * np.sin(t)
+    c, s = np.cos(theta), np.sin(theta)
+    return np.column_stack([x + c * px - s * py, y + s * px + c * py])
+
+
+SHAPE = Shape(
+    name="ellipse", code=CODE, noun="ellipses", corner_radius=corner_radius, body=body, area_of=area,
+    outline=outline, parameters=PARAMETERS, stiffness_key="ellipse_stiffness",
+    contact_measure_key="max_chord", contact_measure="chord", deep_counter="n_contained",
+    hexagonal_packing=True,
+)

@@ -1,0 +1,31 @@
+"""The one place the numba kernels branch on the shape: an integer switch over the
+registered shapes' kernels (numba cannot call through a table, and a switch keeps
+every kernel cacheable).  A new shape adds one branch to each function here."""
+
+from .._numba import jit
+from . import ellipse, rod
+
+
+@jit(inline="always")
+def body(shape, length, width, rc):
+    """(hx, hy, A, J, r_b) of one particle (see ``Shape``)."""
+    if shape == rod.CODE:
+        return rod.body(length, width, rc)
+    return ellipse.body(length, width, rc)
+
+
+@jit(inline="always")
+def pair(shape, x1, y1, c1, s1, hx1, hy1, x2, y2, c2, s2, hx2, hy2, rc, stiffness, centroid, roots, entering):
+    """(fx, fy, tau1, tau2, cx, cy, measure, kind) of one pair; ``roots``/``entering``
+    are scratch (6,)."""
+    if shape == rod.CODE:
+        return rod.pair(x1, y1, c1, s1, hx1, hy1, x2, y2, c2, s2, hx2, hy2, rc, stiffness, centroid, roots, entering)
+    return ellipse.pair(x1, y1, c1, s1, hx1, hy1, x2, y2, c2, s2, hx2, hy2, rc, stiffness, centroid, roots, entering)
+
+
+@jit(inline="always")
+def wall_side(shape, side, xi, yi, ci, si, hx, hy, rc, stiffness, wall_x):
+    """(touching, force magnitude, lever x, lever y, measure) against one flat wall."""
+    if shape == rod.CODE:
+        return rod.wall_side(side, xi, yi, ci, si, hx, hy, rc, stiffness, wall_x)
+    return ellipse.wall_side(side, xi, yi, ci, si, hx, hy, rc, stiffness, wall_x)

@@ -1,0 +1,107 @@
+"""Rods: rounded rectangles of fixed width W and corner radius R_c (MODEL.md, Shapes),
+pushed apart by the Hertz law of their inner frames (``contacts.rounded_rect``,
+``contacts.forces``).
+
+Corner radius ``R_c = min(1, a_d/2) W/2``, area ``L W - (4 - pi) R_c^2``.  The pair
+kernel works on the inner frame: half-extents ``hx = L/2 - R_c``, ``hy = W/2 - R_c``.
+"""
+
+import numpy as np
+
+from .._numba import jit
+from ..contacts.forces import rod_pair_force
+from ..param import Param as P
+from .common import PAIR_CONTACT, PAIR_DEEP, PAIR_NONE, Shape
+
+CODE = 0
+
+PARAMETERS = {
+    "rod_stiffness": P(1.7e5, float, "Hertz prefactor Y of the rod contact law (median overlap <= 2% W at the centre of the default channel, docs/model.md)", minimum=0.0, exclusive_minimum=True, ours=True),
+    "rod_contact_point": P("load_centroid", str, "where a rod contact force acts along near-parallel sides: centroid of the overlap depth, or the closest points (midpoint only if exactly parallel)", choices=("load_centroid", "closest"), ours=True),
+    "max_overlap": P(0.5, float, "stop if a rod contact's overlap 2R_c - |delta| exceeds this fraction of W", minimum=0.0, exclusive_minimum=True),
+}
+
+
+@jit()
+def corner_radius(a_d, width):
+    """Largest constant corner rounding that every rod of the run admits."""
+    return min(1.0, 0.5 * a_d) * 0.5 * width
+
+
+@jit()
+def area(length, width, rc):
+    return length * width - (4.0 - np.pi) * rc * rc
+
+
+@jit()
+def polar_moment(length, width, rc):
+    """Exact J of a rounded rectangle: a cross of three rectangles plus four quarter disks."""
+    hx = 0.5 * length - rc
+    hy = 0.5 * width - rc
+    a = length
+    b = width - 2.0 * rc
+    j = a * b * (a * a + b * b) / 12.0
+    a2 = length - 2.0 * rc
+    b2 = rc
+    y0 = hy + 0.5 * rc
+    j += 2.0 * (a2 * b2 * (a2 * a2 + b2 * b2) / 12.0 + a2 * b2 * y0 * y0)
+    quarter = (hx * hx + hy * hy) * np.pi * rc * rc / 4.0 + 2.0 * (hx + hy) * rc**3 / 3.0 + np.pi * rc**4 / 8.0
+    return j + 4.0 * quarter
+
+
+@jit()
+def body(length, width, rc):
+    """(hx, hy, A, J, r_b): inner-frame half-extents, area, polar moment, bounding radius."""
+    hx = max(0.5 * length - rc, 0.0)
+    hy = max(0.5 * width - rc, 0.0)
+    return hx, hy, area(length, width, rc), polar_moment(length, width, rc), np.sqrt(hx * hx + hy * hy) + rc
+
+
+@jit()
+def pair(x1, y1, c1, s1, hx1, hy1, x2, y2, c2, s2, hx2, hy2, rc, stiffness, centroid, roots, entering):
+    """Hertz contact of two rods of corner radius rc: (fx, fy, tau1, tau2, cx, cy,
+    overlap depth, kind); deep when the inner frames interpenetrate."""
+    fx, fy, t1, t2, cx, cy, h = rod_pair_force(
+        x1, y1, c1, s1, hx1, hy1, rc, x2, y2, c2, s2, hx2, hy2, rc, stiffness, centroid,
+    )
+    kind = PAIR_NONE
+    if h > 0.0:
+        kind = PAIR_DEEP if h > 2.0 * rc else PAIR_CONTACT
+    return fx, fy, t1, t2, cx, cy, h, kind
+
+
+@jit()
+def wall_side(side, xi, yi, ci, si, hx, hy, rc, stiffness, wall_x):
+    """Hertz contact with the flat wall at x = side * wall_x (R_eff = R_c): (touching,
+    force magnitude, lever x, lever y, overlap)."""
+    # frame support point towards the wall; a flat side uses its midpoint
+    su = 0.0 if abs(ci) <= 1e-12 else side * np.sign(ci)
+    sv = 0.0 if abs(si) <= 1e-12 else -side * np.sign(si)
+    px = xi + su * hx * ci - sv * hy * si
+    py = yi + su * hx * si + sv * hy * ci
+    d = wall_x - side * px
+    h = rc - d
+    if h <= 0.0:
+        return False, 0.0, 0.0, 0.0, 0.0
+    f = 0.5 * stiffness * np.sqrt(rc) * h * np.sqrt(h)
+    return True, f, px + side * 0.5 * d - xi, py - yi, h
+
+
+def outline(x, y, theta, length, width, rc, n_arc=6):
+    """Polygon (k, 2) of the rounded-rectangle outline."""
+    hx, hy = max(length / 2 - rc, 0.0), max(width / 2 - rc, 0.0)
+    pts = []
+    for cx, cy, a0 in ((hx, hy, 0.0), (-hx, hy, np.pi / 2), (-hx, -hy, np.pi), (hx, -hy, 1.5 * np.pi)):
+        a = a0 + np.linspace(0, np.pi / 2, n_arc)
+        pts.append(np.column_stack([cx + rc * np.cos(a), cy + rc * np.sin(a)]))
+    p = np.concatenate(pts)
+    c, s = np.cos(theta), np.sin(theta)
+    return np.column_stack([x + c * p[:, 0] - s * p[:, 1], y + s * p[:, 0] + c * p[:, 1]])
+
+
+SHAPE = Shape(
+    name="rod", code=CODE, noun="rods", corner_radius=corner_radius, body=body, area_of=area,
+    outline=outline, parameters=PARAMETERS, stiffness_key="rod_stiffness",
+    contact_measure_key="max_overlap", contact_measure="overlap", deep_counter="n_frame_penetrations",
+    hexagonal_packing=False,
+)

@@ -1,0 +1,156 @@
+"""Aggregates over the grid: per-run study datasets stacked over (shape, a_d, seed), and
+the pooled packing and local-velocity statistics; the last frames of runs as one
+snapshot dataset.
+
+Data flow: trajectory (engine) -> per-run study (``studies.channel`` ...) -> aggregate
+(this module) -> figures (``proliferate.plots``), each step reading only the previous one.
+"""
+
+import numpy as np
+import xarray as xr
+
+from .. import analysis as A
+from ..io import read_trajectory
+from ..shapes import ensemble_aspect
+
+def _load(runs):
+    """Datasets of per-run files (paths) or the datasets themselves."""
+    return [r if isinstance(r, xr.Dataset) else xr.load_dataset(r) for r in runs]
+
+
+def aggregate_runs(paths, by_geometry=False):
+    """Stack per-run study datasets (any of ``studies``) over (shape, a_d, seed), with a
+    leading ``geometry`` axis if ``by_geometry``.
+
+    Scalars become (shape, a_d, seed) arrays, profiles gain those dimensions in front;
+    missing combinations are NaN.
+    """
+    rows = _load(paths)
+    axes = {"shape": sorted({r.attrs["shape"] for r in rows}),
+            "a_d": sorted({float(r.attrs["aspect"]) for r in rows}),
+            "seed": sorted({int(r.attrs["seed"]) for r in rows})}
+    if by_geometry:
+        axes = {"geometry": sorted({r.attrs["geometry"] for r in rows}), **axes}
+    key = {"geometry": lambda r: r.attrs["geometry"], "shape": lambda r: r.attrs["shape"],
+           "a_d": lambda r: float(r.attrs["aspect"]), "seed": lambda r: int(r.attrs["seed"])}
+    first = rows[0]
+    keep = [v for v in first.data_vars if "time" not in first[v].dims]
+    out = {}
+    for name in keep:
+        extra = first[name].dims
+        arr = np.full(tuple(len(v) for v in axes.values()) + first[name].shape, np.nan)
+        for r in rows:
+            idx = tuple(values.index(key[dim](r)) for dim, values in axes.items())
+            arr[idx] = r[name].values
+        out[name] = (tuple(axes) + extra, arr, dict(first[name].attrs))
+    coords = dict(axes)
+    for dim in {d for v in keep for d in first[v].dims}:
+        coords[dim] = (dim, first[dim].values, dict(first[dim].attrs))
+    ds = xr.Dataset(out, coords=coords)
+    ds.attrs.update({k: v for k, v in first.attrs.items() if k not in ("shape", "aspect", "seed", "geometry", "source_config")})
+    return ds
+
+
+def aggregate_channel(paths):
+    """Channel statistics of the grid over (shape, a_d, seed): ``Q_yy``, ``sigma_xx``,
+    ``sigma_yy``, ``dvy_dy`` (time means), ``*_time_std``, ``sigma_yy_profile(y)``."""
+    ds = aggregate_runs(paths)
+    names = {f"{n}_mean": n for n in ("Q_yy", "sigma_xx", "sigma_yy", "dvy_dy")}
+    names.update({f"{n}_std": f"{n}_time_std" for n in ("Q_yy", "sigma_xx", "sigma_yy")})
+    return ds.rename(names)
+
+
+def aggregate_disk(paths):
+    """Disk statistics of the grid over (shape, a_d, seed) (see ``studies.disk.study``)."""
+    return aggregate_runs(paths)
+
+
+def aggregate_snapshots(paths):
+    """Last frame of each run (positions, angles, lengths) as one ragged Dataset.
+
+    Dimensions ``run`` and ``obs``; ``count(run)`` with ``sample_dimension = "obs"``;
+    per run the shape, a_d, geometry and domain size, so a figure needs nothing else.
+    """
+    counts, cols = [], {k: [] for k in ("x", "y", "theta", "length")}
+    meta = {}
+    for p in paths:
+        traj = read_trajectory(p, require_complete=True)
+        f = traj.frames[-1]
+        counts.append(len(f["x"]))
+        for k in cols:
+            cols[k].append(np.asarray(f[k], dtype=np.float64))
+        for k, v in traj.scene.items():
+            meta.setdefault(k, []).append(v)
+    ds = xr.Dataset({k: ("obs", np.concatenate(v)) for k, v in cols.items()})
+    ds["count"] = ("run", np.array(counts), {"sample_dimension": "obs", "long_name": "particles of each run's last frame"})
+    for k, v in meta.items():
+        ds[k] = ("run", np.array(v))
+    return ds
+
+
+def aggregate_packing(paths):
+    """Packing of the grid pooled over geometries and seeds, per (shape, a_d):
+    ``count(xi, phi)``, ``phi_mean(xi)`` (NaN where no box was seen), and the per-run
+    samples kept with their ``geometry`` and ``seed``."""
+    ds = aggregate_runs(paths, by_geometry=True)
+    pooled = xr.Dataset({
+        "count": ds["count"].sum(("geometry", "seed"), skipna=True),
+        "n": ds["n"].sum(("geometry", "seed"), skipna=True),
+    })
+    pooled["phi_mean"] = (ds["phi_sum"].sum(("geometry", "seed"), skipna=True) / pooled["n"].where(pooled["n"] > 0))
+    pooled["phi_mean"].attrs.update(units="1", long_name="mean packing fraction per order bin (pooled)")
+    pooled["count"].attrs.update(units="1", long_name="boxes per (order, packing) bin (pooled)")
+    pooled["sample_xi"] = ds["sample_xi"]
+    pooled["sample_phi"] = ds["sample_phi"]
+    pooled.attrs.update(ds.attrs)
+    return pooled
+
+
+def _common_attr(rows, name):
+    """An attribute every per-run dataset must share (pooling runs of different growth
+    laws would be silently wrong)."""
+    values = {float(r.attrs[name]) for r in rows}
+    if len(values) != 1:
+        raise ValueError(f"the runs pooled here disagree on {name} ({sorted(values)}): "
+                         "they were simulated with different growth-rate bounds")
+    return values.pop()
+
+
+def aggregate_local_velocity(paths, low=0.10, top=0.01):
+    """Local-velocity statistics per (shape, a_d), pooled over geometries and seeds:
+    ``v_par_sq``, ``v_perp_sq``, ``local_order``, ``velocity_ratio``, ``viscous_flux`` and
+    ``n_samples`` over ``subset`` = (low10, top1), ``a_e`` over a_d, and the sketch
+    neighbourhoods per geometry and seed."""
+    rows = _load(paths)
+    mean_g = _common_attr(rows, "mean_growth_progress")
+    ds = aggregate_runs(rows, by_geometry=True)
+    summed = {key: ds[f"{key}_sum" if key != "n" else "n"].sum(("geometry", "seed"), skipna=True)
+              for key in ("n", "v_par_sq", "v_perp_sq", "order")}
+    names = ("v_par_sq", "v_perp_sq", "local_order", "velocity_ratio", "viscous_flux", "n")
+    subsets = ("low10", "top1")
+    out = {name: np.full((len(ds.shape), len(ds.a_d), 2), np.nan) for name in names}
+    for i, shape in enumerate(ds.shape.values):
+        for j, a_d in enumerate(ds.a_d.values):
+            sums = {key: summed[key].sel(shape=shape, a_d=a_d).values for key in summed}
+            if sums["n"].sum() <= 0:
+                continue
+            stats = A.binned_tail_statistics(sums, ensemble_aspect(float(a_d), mean_g), low=low, top=top)
+            for s, subset in enumerate(subsets):
+                for name in names:
+                    out[name][i, j, s] = stats[subset][name]
+    long = {"v_par_sq": "<v_par^2> relative to the neighbours' rigid motion",
+            "v_perp_sq": "<v_perp^2> relative to the neighbours' rigid motion",
+            "local_order": "mean local order", "velocity_ratio": "sqrt(<v_par^2>/<v_perp^2>)",
+            "viscous_flux": "min(sqrt(<v_par^2>/a_e), sqrt(<v_perp^2> a_e))", "n": "samples in the subset"}
+    agg = xr.Dataset(
+        {("n_samples" if name == "n" else name): (("shape", "a_d", "subset"), out[name], {"units": "1", "long_name": long[name]})
+         for name in names},
+        coords={"shape": ds.shape.values, "a_d": ds.a_d.values,
+                "subset": ("subset", list(subsets), {"long_name": f"lowest {low:.0%} / top {top:.0%} in local order"})},
+    )
+    agg["a_e"] = ("a_d", ensemble_aspect(ds.a_d.values, mean_g),
+                  {"units": "1", "long_name": f"ensemble aspect (1 + <g>) a_d / 2, <g> = {mean_g:.4f} from the growth-rate bounds"})
+    for key in ("x", "y", "vx", "vy", "theta", "length", "local_order", "width", "corner_radius"):
+        agg[f"sketch_{key}"] = ds[f"sketch_{key}"]
+    agg.attrs.update(ds.attrs)
+    return agg
