@@ -105,12 +105,12 @@ def test_step_floor_and_particle_cap_stop_the_run(tmp_path):
 
 
 def test_nonfinite_state_is_caught():
-    from engine_helpers import advance, arrays_for, state
+    from engine_helpers import advance, model_for, state
     from proliferate.engine import dynamics as D
 
-    cfg, ip, fp = arrays_for(dict(shape="rod", aspect=2.0, geometry="disk"))
+    cfg, model, grid = model_for(dict(shape="rod", aspect=2.0, geometry="disk"))
     st = state([0.0, np.nan], [0.0, 0.5], [0.0, 0.0], [0.2, 0.2])
-    status, *_ = advance(st, 0.1, ip, fp)
+    status, *_ = advance(st, 0.1, model, grid)
     assert status == D.ERR_NONFINITE
 
 

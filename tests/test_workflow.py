@@ -183,7 +183,10 @@ def test_schema_agrees_with_the_parameter_table():
     schema = yaml.safe_load(open(os.path.join(ROOT, "workflow", "schemas", "config.schema.yaml")))
     grid = schema["properties"]["grid"]["properties"]
     assert grid["shape"]["items"]["enum"] == list(PARAMETERS["shape"].choices)
-    assert grid["geometry"]["items"]["enum"] == list(PARAMETERS["geometry"].choices)
+    # the grid runs the paper's two domains (each with its study); any registered domain
+    # (the free colony too) can be simulated from the command line
+    assert grid["geometry"]["items"]["enum"] == ["channel", "disk"]
+    assert set(grid["geometry"]["items"]["enum"]) <= set(PARAMETERS["geometry"].choices)
     assert grid["aspect"]["items"]["minimum"] == PARAMETERS["aspect"].minimum
     assert grid["aspect"]["items"]["maximum"] == PARAMETERS["aspect"].maximum
     assert grid["seeds"]["items"]["minimum"] == PARAMETERS["seed"].minimum

@@ -21,7 +21,7 @@ rule aggregate_channel:
         "results/aggregates/channel.nc",
     input:
         stats=channel_stats(),
-        src=package_sources(("statistics.py",)),
+        src=package_sources(("studies",)),
     log:
         "logs/aggregate_channel.log",
     benchmark:
@@ -55,7 +55,7 @@ rule aggregate_disk:
         "results/aggregates/disk.nc",
     input:
         stats=disk_stats(),
-        src=package_sources(("statistics.py",)),
+        src=package_sources(("studies",)),
     log:
         "logs/aggregate_disk.log",
     benchmark:
@@ -71,7 +71,7 @@ rule aggregate_snapshots:
         "results/aggregates/snapshots.nc",
     input:
         runs=snapshot_trajectories(),
-        src=package_sources(("statistics.py", "io.py")),
+        src=package_sources(("studies", "io.py")),
     log:
         "logs/aggregate_snapshots.log",
     benchmark:
@@ -105,7 +105,7 @@ rule aggregate_packing:
         "results/aggregates/packing.nc",
     input:
         stats=packing_stats(),
-        src=package_sources(("statistics.py",)),
+        src=package_sources(("studies",)),
     log:
         "logs/aggregate_packing.log",
     benchmark:
@@ -139,7 +139,7 @@ rule aggregate_local_velocity:
         "results/aggregates/local_velocity.nc",
     input:
         stats=local_velocity_stats(),
-        src=package_sources(("statistics.py", "analysis")),
+        src=package_sources(("studies", "analysis")),
     log:
         "logs/aggregate_local_velocity.log",
     benchmark:

@@ -1,5 +1,5 @@
-"""Domains: one module per domain (``channel`` with periodic sides or walls, ``disk``),
-registered here.  ``domain(cfg)`` gives the record the engine and the analysis both
+"""Domains: one module per domain (``channel`` with periodic sides or walls, ``disk``,
+the free ``colony``), registered here.  ``domain(cfg)`` gives the record the engine and the analysis both
 take, so the two cannot disagree (a walled channel was once analysed as periodic
 because periodicity was read off the word "channel").
 
@@ -9,10 +9,11 @@ below, and, if it removes particles, a branch in ``kernels.keeps``.
 
 from ..param import ConfigError
 from .channel import Channel
+from .colony import Colony
 from .common import Domain
 from .disk import Disk
 
-DOMAINS = {d.geometry: d for d in (Channel, Disk)}
+DOMAINS = {d.geometry: d for d in (Channel, Disk, Colony)}
 NAMES = tuple(DOMAINS)
 
 

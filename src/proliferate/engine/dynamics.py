@@ -30,7 +30,7 @@ from .model import (
     C_CONTACTS, C_CROSSING4, C_DIVISIONS, C_REMOVED, C_STEPS, C_WALL_CONTACTS, HEUN, N_COUNTERS, new_particles,
     new_work,
 )
-from .neighbours import candidate_pairs
+from .neighbours import candidate_pairs, grid_around
 from .rng import growth_rate, standard_normal
 
 # return status of advance()
@@ -134,7 +134,10 @@ def wall_force(m, xi, yi, ci, si, hx, hy):
 def compute_forces(n, m, grid, x, y, w, counters, count):
     """Net force, torque and virial of every particle into ``w``; returns (largest
     contact measure, i, j) with j = -1 for a wall."""
-    first, pj, pdx = candidate_pairs(n, x, y, w.rb, grid.x0, grid.y0, grid.cell, grid.nx, grid.ny, grid.period)
+    x0, y0, cell, nx, ny = grid.x0, grid.y0, grid.cell, grid.nx, grid.ny
+    if grid.grows and n > 0:
+        x0, y0, cell, nx, ny = grid_around(n, x, y, grid.cell)
+    first, pj, pdx = candidate_pairs(n, x, y, w.rb, x0, y0, cell, nx, ny, grid.period)
     out, kind, measure = pair_forces(n, m, x, y, w, first, pj, pdx)
     fx, fy, tau, sxx, syy, sxy = w.fx, w.fy, w.tau, w.sxx, w.syy, w.sxy
     for i in range(n):

@@ -37,6 +37,34 @@ def point_grid(x, y, cell, period_x=None):
 
 
 @jit()
+def grid_around(n, x, y, cell):
+    """(x0, y0, cell, nx, ny) of a grid covering the particles, for domains whose grid
+    follows the colony (``Grid.grows``).  Cells are at least ``cell`` wide, and wider
+    where a stray particle would otherwise make the grid much larger than the colony
+    (at most about 4n + 64 cells).  A NaN position is skipped by min/max (the step then
+    stops on it as non-finite); an infinite extent gets one cell."""
+    xmin = x[0]
+    xmax = x[0]
+    ymin = y[0]
+    ymax = y[0]
+    for i in range(1, n):
+        xmin = min(xmin, x[i])
+        xmax = max(xmax, x[i])
+        ymin = min(ymin, y[i])
+        ymax = max(ymax, y[i])
+    span_x = xmax - xmin + cell
+    span_y = ymax - ymin + cell
+    if not (np.isfinite(span_x) and np.isfinite(span_y)):
+        return 0.0, 0.0, 1.0, 1, 1
+    most = 4.0 * n + 64.0
+    if span_x * span_y > most * cell * cell:
+        cell = np.sqrt(span_x * span_y / most)
+    x0 = xmin - 0.5 * cell
+    y0 = ymin - 0.5 * cell
+    return x0, y0, cell, int((xmax - x0) / cell) + 1, int((ymax - y0) / cell) + 1
+
+
+@jit()
 def cell_of(x, y, x0, y0, cell, nx, ny):
     ix = int(np.floor((x - x0) / cell))
     iy = int(np.floor((y - y0) / cell))
