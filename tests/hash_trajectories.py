@@ -1,6 +1,7 @@
 """Fingerprints of a small grid of trajectories, to prove a change keeps results.
 
-Run: python tests/hash_trajectories.py OUTDIR   (a minute or two on 2 cores)
+Run: python tests/hash_trajectories.py OUTDIR [--rehash]   (a minute or two on 2 cores;
+--rehash fingerprints the files already in OUTDIR instead of simulating)
 Simulates both shapes in every domain (periodic channel, walled channel, disk) and in
 the CI config's channel and disk, then prints one line per run: the sha256 of every
 variable's bytes and of the attributes that carry results (config, counters), leaving
@@ -39,21 +40,28 @@ GRID.update({
 
 
 def fingerprint(path):
-    h = hashlib.sha256()
+    """``data=<variables> attrs=<result attributes> config=<config JSON>``: three
+    hashes, so that a change which only adds config keys (with defaults that reproduce
+    the old numbers) shows as a changed config hash and nothing else."""
+    hashes = {k: hashlib.sha256() for k in ("data", "attrs", "config")}
     with netCDF4.Dataset(path) as ds:
         for name in sorted(ds.variables):
-            h.update(name.encode())
-            h.update(np.ascontiguousarray(ds[name][:].filled()).tobytes())
+            hashes["data"].update(name.encode())
+            hashes["data"].update(np.ascontiguousarray(ds[name][:].filled()).tobytes())
         for key in sorted(set(ds.ncattrs()) - PROVENANCE):
-            h.update(f"{key}={ds.getncattr(key)}".encode())
-    return h.hexdigest()[:20]
+            which = "config" if key == "config" else "attrs"
+            hashes[which].update(f"{key}={ds.getncattr(key)}".encode())
+    return " ".join(f"{k}={h.hexdigest()[:16]}" for k, h in hashes.items())
 
 
-def main(outdir):
+def main(outdir, rehash=False):
     from proliferate.engine import simulate
 
     os.makedirs(outdir, exist_ok=True)
     for name, cfg in GRID.items():
+        if rehash:  # fingerprints of the files already in outdir
+            print(f"{name} {fingerprint(os.path.join(outdir, f'{name}.nc'))}", flush=True)
+            continue
         path = os.path.join(outdir, f"{name}.nc")
         if os.path.exists(path):
             os.remove(path)
@@ -62,4 +70,4 @@ def main(outdir):
 
 
 if __name__ == "__main__":
-    main(sys.argv[1])
+    main(sys.argv[1], rehash="--rehash" in sys.argv[2:])

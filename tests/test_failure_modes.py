@@ -49,7 +49,7 @@ def test_touching_daughters_feel_no_force(a_d):
     rounding-level overlap may leave a chord of ~sqrt(eps) W; bound it at 1e-6 k_e W."""
     rng = np.random.default_rng(int(a_d * 100))
     for shape in ("rod", "ellipse"):
-        W, rc = shape_of(shape).geometry(a_d)
+        W, rc = shape_of(shape).sizes(a_d)
         L = a_d * W
         for _ in range(20):
             th = rng.uniform(0, 2 * np.pi)
@@ -69,7 +69,7 @@ def test_oblate_rods_with_penetrating_frames_are_pushed_apart_continuously():
     frames intersect. Through that threshold the force must stay repulsive along the
     line of approach and equal to the Hertz law of the overlap on both branches (distance, separating axis)."""
     a_d = 0.25
-    W, rc = shape_of("rod").geometry(a_d)
+    W, rc = shape_of("rod").sizes(a_d)
     L = a_d * W  # a plate: W across its axis, L along it
     # two plates stacked along their axis (x): touching at d = L, frames meet at d = L - 2 R_c
     gaps = np.linspace(L - 4 * rc, L - 0.01 * rc, 400)  # from frames deep inside each other to barely touching

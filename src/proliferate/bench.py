@@ -24,7 +24,7 @@ def dense_pack(shape, a_d, n, seed=0):
     """(x, y, theta, g, box_width, box_height, packing) for n particles."""
     rng = np.random.default_rng(seed)
     sh = shape_of(shape)
-    W, rc = sh.geometry(a_d)
+    W, rc = sh.sizes(a_d)
     g = -np.log2(1.0 - rng.uniform(size=n) / 2.0)
     L = particle_length(g, a_d, W)
     total_area = float(sum(sh.area_of(Li, W, rc) for Li in L))

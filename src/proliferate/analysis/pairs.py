@@ -18,7 +18,7 @@ def contact_model(shape, a_d):
     """The engine's model reduced to what deciding contact needs (unit stiffness and
     friction; no domain, no stepping)."""
     sh = shape_of(shape)
-    W, rc = sh.geometry(a_d)
+    W, rc = sh.sizes(a_d)
     return Model(shape=sh.code, a_d=float(a_d), width=W, rc=rc, stiffness=1.0, friction=1.0, centroid=True,
                  deep_counter=0, integrator=0, adaptive=False, dx_max=1.0, dt_min=1.0, dt_max=1.0, dt_fixed=1.0,
                  seed=0, g_min=1.0, g_max=1.0, noise=0.0, max_measure=np.inf, max_n=0, domain=0,
@@ -33,7 +33,7 @@ def touching_pairs(x, y, theta, length, shape, a_d, period_x=None):
     m = contact_model(shape, a_d)
     g = growth_progress(length, a_d, m.width)
     w = new_work(n)
-    D.particle_geometry(n, m, g, theta, w)
+    D.particle_bodies(n, m, g, theta, w)
     x, x0, y0, cell, nx, ny, period = point_grid(x, y, 2 * w.rb.max(), period_x)
     if period and nx < 3:
         raise ValueError("channel too narrow for the cell lists")

@@ -43,7 +43,7 @@ ERR_COUNT = 5
 
 
 @jit(parallel=True)
-def _geometry_kernel(n, shape, a_d, width, rc, friction, g, th, L, c, s, hx, hy, rb, mut, mur):
+def _bodies_kernel(n, shape, a_d, width, rc, friction, g, th, L, c, s, hx, hy, rb, mut, mur):
     for i in prange(n):
         Li = particle_length(g[i], a_d, width)
         L[i] = Li
@@ -62,9 +62,9 @@ def _geometry_kernel(n, shape, a_d, width, rc, friction, g, th, L, c, s, hx, hy,
 # eight fields unpacked at once, all writes gone).  Records stop at these wrappers.
 
 @jit(calls_parallel=True)
-def particle_geometry(n, m, g, th, w):
+def particle_bodies(n, m, g, th, w):
     """Length, axis, the pair kernel's half-extents, bounding radius, mobilities."""
-    _geometry_kernel(n, m.shape, m.a_d, m.width, m.rc, m.friction, g, th,
+    _bodies_kernel(n, m.shape, m.a_d, m.width, m.rc, m.friction, g, th,
                      w.L, w.c, w.s, w.hx, w.hy, w.rb, w.mut, w.mur)
 
 
@@ -201,7 +201,7 @@ def compute_forces(n, m, grid, x, y, w, counters, count):
 def velocities(n, m, grid, x, y, th, g, w, counters, count):
     """Geometry, forces and velocities at the given state into ``w``; returns (speed
     bound of the fastest outline point, its particle, largest contact measure, i, j)."""
-    particle_geometry(n, m, g, th, w)
+    particle_bodies(n, m, g, th, w)
     worst, wi, wj = compute_forces(n, m, grid, x, y, w, counters, count)
     vmax = 0.0
     imax = -1

@@ -14,7 +14,8 @@ from ..config import validate
 from ..shapes import particle_length
 from ..shapes import shape as shape_of
 from . import dynamics as D
-from .model import C_STEPS, N_COUNTERS, Particles, build
+from .implicit import ImplicitStepper
+from .model import C_STEPS, IMPLICIT, N_COUNTERS, Particles, build
 from .rng import growth_rate
 
 
@@ -37,6 +38,7 @@ class State:
         self.ids = np.zeros(capacity, dtype=np.int64)
         self.next_id = 0
         self.t = 0.0
+        self.dt_next = 0.0  # the implicit integrator's proposed next step (0: dt_max)
 
     def grow(self, capacity):
         for f in self.FIELDS:
@@ -56,7 +58,7 @@ class State:
         out = State(self.n, self.x.shape[0])
         for f in self.FIELDS:
             getattr(out, f)[:] = getattr(self, f)
-        out.next_id, out.t = self.next_id, self.t
+        out.next_id, out.t, out.dt_next = self.next_id, self.t, self.dt_next
         return out
 
 
@@ -65,7 +67,7 @@ def initial_state(cfg):
     rng = np.random.default_rng([cfg["seed"], 12345])
     a_d = cfg["aspect"]
     sh = shape_of(cfg["shape"])
-    W, rc = sh.geometry(a_d)
+    W, rc = sh.sizes(a_d)
     n0 = cfg["n_initial"]
     st = State(n0, max(64, 4 * n0))
     placed = 0
@@ -109,6 +111,7 @@ class Engine:
         self.shape = shape_of(self.cfg["shape"])
         self.model, self.grid = build(self.cfg)
         self.counters = np.zeros(N_COUNTERS, dtype=np.int64)
+        self.implicit = ImplicitStepper(self) if self.model.integrator == IMPLICIT else None
 
     @property
     def width(self):
@@ -138,9 +141,12 @@ class Engine:
         work = 0.0
         while True:
             n_before, steps_before = st.n, self.counters[C_STEPS]
-            status, n, next_id, t, i, j, val = D.advance(
-                st.n, st.particles(), st.next_id, st.t, t_target, self.model, self.grid, self.counters,
-            )
+            if self.implicit is not None:
+                status, n, next_id, t, i, j, val = self.implicit.advance(st, t_target, self.counters)
+            else:
+                status, n, next_id, t, i, j, val = D.advance(
+                    st.n, st.particles(), st.next_id, st.t, t_target, self.model, self.grid, self.counters,
+                )
             st.n, st.next_id, st.t = n, next_id, t
             work += 0.5 * (n_before + n) * (self.counters[C_STEPS] - steps_before)
             if status != D.NEED_CAPACITY:
@@ -160,6 +166,10 @@ class Engine:
             return (f"{self.shape.contact_measure} {val / self.model.width:.3g} W between particle id {pid(i)} and {other} {where} "
                     f"exceeds {key} = {self.cfg[key]}: the contacts are too soft for the pressure or the step "
                     f"too large; raise the stiffness ({self.shape.stiffness_key}) or lower dx_max / dt_max")
+        if status == D.ERR_STEP and self.implicit is not None:
+            return (f"the implicit step {self.implicit.failure} down to dt = {val:.3g} < dt_min = {self.cfg['dt_min']} "
+                    f"{where}: the Newton solve fails or the error bound cannot be met; raise implicit_max_newton, "
+                    "step_error or implicit_tol, or lower dt_min, or check the configuration")
         if status == D.ERR_STEP:
             return (f"the adaptive step needs dt = {val:.3g} < dt_min = {self.cfg['dt_min']} {where} "
                     f"(fastest particle id {pid(i)}): the system is too stiff or blowing up; "

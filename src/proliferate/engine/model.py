@@ -14,8 +14,8 @@ from .._numba import jit
 from ..domains import domain
 from ..shapes import shape as shape_of
 
-EULER, HEUN = 0, 1
-INTEGRATORS = {"euler": EULER, "heun": HEUN}
+EULER, HEUN, IMPLICIT = 0, 1, 2
+INTEGRATORS = {"euler": EULER, "heun": HEUN, "implicit": IMPLICIT}
 
 Model = namedtuple("Model", (
     "shape",         # Shape.code
@@ -67,7 +67,7 @@ def build(cfg):
     sh = shape_of(cfg["shape"])
     dom = domain(cfg)
     a_d = float(cfg["aspect"])
-    W, rc = sh.geometry(a_d)
+    W, rc = sh.sizes(a_d)
     x0, y0, cell, nx, ny, grows = dom.cell_grid(sh.interaction_range(a_d))
     period = float(dom.period_x or 0.0)
     model = Model(

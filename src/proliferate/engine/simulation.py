@@ -95,7 +95,7 @@ class Run:
         self._flush_segment()
         data = {f: st.live(f) for f in State.FIELDS}
         data.update(
-            t=np.float64(st.t), next_id=np.int64(st.next_id), frame=np.int64(k),
+            t=np.float64(st.t), next_id=np.int64(st.next_id), frame=np.int64(k), dt_next=np.float64(st.dt_next),
             counters=self.counters, n_segments=np.int64(len(self._segments())),
             physics_hash=np.array(self.physics_hash),
         )
@@ -117,6 +117,7 @@ class Run:
                 getattr(st, f)[:n] = ck[f]
             st.t = float(ck["t"])
             st.next_id = int(ck["next_id"])
+            st.dt_next = float(ck["dt_next"]) if "dt_next" in ck.files else 0.0
             self.counters[:] = ck["counters"]
             k = int(ck["frame"])
             n_seg = int(ck["n_segments"])

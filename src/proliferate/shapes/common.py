@@ -60,22 +60,22 @@ class Shape:
     deep_counter: str  # the trajectory counter of its deep contacts
     hexagonal_packing: bool  # how the benchmark lays out a dense scene
 
-    def geometry(self, a_d):
+    def sizes(self, a_d):
         """Fixed width W and corner radius R_c of a run of division aspect a_d."""
         width = float(width_from_aspect(a_d))
         return width, float(self.corner_radius(a_d, width))
 
     def area(self, length, a_d):
         """Areas of particles of the given lengths (the engine's own formula)."""
-        W, rc = self.geometry(a_d)
+        W, rc = self.sizes(a_d)
         return self.area_of(np.asarray(length, dtype=float), W, rc)
 
     def bounding_radius(self, length, a_d):
-        W, rc = self.geometry(a_d)
+        W, rc = self.sizes(a_d)
         return self.body(length, W, rc)[4]
 
     def interaction_range(self, a_d):
         """Largest centre distance at which two particles of a run can touch: twice the
         bounding radius just before division (1% margin for g slightly above 1)."""
-        W, rc = self.geometry(a_d)
+        W, rc = self.sizes(a_d)
         return 2.0 * self.body(1.01 * a_d * W, W, rc)[4]
