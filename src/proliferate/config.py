@@ -40,7 +40,7 @@ _GENERAL = {
     "dt_fixed": P(1e-4, float, "fixed step size", "1/<gamma>", minimum=0.0, exclusive_minimum=True, ours=True),
     "step_error": P(1e-3, float, "implicit: largest local error estimate dt/2 |v(t+dt) - v(t)| of any outline point per step (a length)", "1", minimum=0.0, exclusive_minimum=True, ours=True),
     "implicit_tol": P(1e-5, float, "implicit: Newton converged when every outline point's residual displacement is below this length (a force residual below implicit_tol / (dt mu_t))", "1", minimum=0.0, exclusive_minimum=True, ours=True),
-    "implicit_max_newton": P(8, int, "implicit: Newton iterations before the step is rejected and halved", minimum=1, ours=True),
+    "implicit_max_newton": P(12, int, "implicit: Newton iterations before the step is rejected and halved", minimum=1, ours=True),
     # safety
     "max_particles": P(300_000, int, "stop if the particle count exceeds this", minimum=1),
     # running

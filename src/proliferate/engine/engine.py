@@ -167,9 +167,10 @@ class Engine:
                     f"exceeds {key} = {self.cfg[key]}: the contacts are too soft for the pressure or the step "
                     f"too large; raise the stiffness ({self.shape.stiffness_key}) or lower dx_max / dt_max")
         if status == D.ERR_STEP and self.implicit is not None:
-            return (f"the implicit step {self.implicit.failure} down to dt = {val:.3g} < dt_min = {self.cfg['dt_min']} "
-                    f"{where}: the Newton solve fails or the error bound cannot be met; raise implicit_max_newton, "
-                    "step_error or implicit_tol, or lower dt_min, or check the configuration")
+            limit = "" if self.cfg["step_control"] == "fixed" else f" down to dt = {val:.3g} < dt_min = {self.cfg['dt_min']}"
+            return (f"the implicit step {self.implicit.failure}{limit} {where}: the Newton solve fails or the error "
+                    "bound cannot be met; raise implicit_max_newton, step_error or implicit_tol, lower dt_min or "
+                    "dt_fixed, or use integrator: euler (docs/speed_accuracy.md, 'Implicit integrator')")
         if status == D.ERR_STEP:
             return (f"the adaptive step needs dt = {val:.3g} < dt_min = {self.cfg['dt_min']} {where} "
                     f"(fastest particle id {pid(i)}): the system is too stiff or blowing up; "

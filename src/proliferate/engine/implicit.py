@@ -12,12 +12,12 @@ contact laws this is the stationary point of the incremental potential
 ``sum |r - r^n|^2 / (2 dt mu_t) + (theta - theta^n)^2 / (2 dt mu_r) + U(q; g')``; it is
 stable for any step.
 
-Solver: Newton's method, matrix-free.  ``J d = -R`` with
-``J d = d - dt (v(q + e d) - v(q)) / e`` is solved by restarted GMRES (inexact Newton,
-relative tolerance 0.1) in scaled unknowns (rotations times the bounding radius, so that
-every component is an outline-point displacement), then a backtracking line search on
-the largest scaled residual.  The dot products are serial sums in a fixed order, so the
-result is the same for any thread count.
+Solver: Newton's method with the sparse Jacobian ``J = I - dt M dF/dq`` (the contact
+blocks of every touching pair from forward differences of the pair kernel,
+``engine.jacobian``), factorised by SuperLU (serial: the same result for any thread
+count) and reused while the residual falls by half per iteration; a backtracking line
+search on the largest residual in scaled unknowns (rotations times the bounding radius,
+so that every component is an outline-point displacement).
 
 Convergence, in physical units: the residual displacement of every outline point
 ``|R_x|, |R_y|, r_b |R_theta|`` at most ``implicit_tol`` (a length).  Step size, by
@@ -30,9 +30,9 @@ step and halves it; below ``dt_min`` the run stops with the documented error.
 """
 
 import numpy as np
-
 from .._numba import jit
 from . import dynamics as D
+from .jacobian import block_solve, csr_matvec, force_jacobian, system_matrix
 from .model import C_STEPS, new_work
 
 
@@ -69,6 +69,10 @@ def _gmres(matvec, b, rtol, restart, max_restarts):
         V = np.zeros((restart + 1, n))
         H = np.zeros((restart + 1, restart))
         V[0] = r / beta
+        g = np.zeros(restart + 1)  # Givens-rotated right-hand side
+        g[0] = beta
+        cs = np.zeros(restart)
+        sn = np.zeros(restart)
         k_used = 0
         for k in range(restart):
             w = matvec(V[k])
@@ -76,16 +80,27 @@ def _gmres(matvec, b, rtol, restart, max_restarts):
                 H[j, k] = _dot(w, V[j])
                 w = w - H[j, k] * V[j]
             H[k + 1, k] = np.sqrt(_dot(w, w))
+            for j in range(k):  # apply the earlier rotations to the new column
+                t = cs[j] * H[j, k] + sn[j] * H[j + 1, k]
+                H[j + 1, k] = -sn[j] * H[j, k] + cs[j] * H[j + 1, k]
+                H[j, k] = t
+            den = np.hypot(H[k, k], H[k + 1, k])
+            cs[k], sn[k] = (1.0, 0.0) if den == 0.0 else (H[k, k] / den, H[k + 1, k] / den)
+            breakdown = H[k + 1, k]
+            H[k, k] = cs[k] * H[k, k] + sn[k] * H[k + 1, k]
+            H[k + 1, k] = 0.0
+            g[k + 1] = -sn[k] * g[k]
+            g[k] = cs[k] * g[k]
             k_used = k + 1
-            e1 = np.zeros(k + 2)
-            e1[0] = beta
-            y, *_ = np.linalg.lstsq(H[: k + 2, : k + 1], e1, rcond=None)
-            res = np.sqrt(_dot(e1 - H[: k + 2, : k + 1] @ y, e1 - H[: k + 2, : k + 1] @ y))
-            rel = res / beta0
-            if H[k + 1, k] == 0.0 or rel <= rtol:
+            rel = abs(g[k + 1]) / beta0
+            if breakdown == 0.0 or rel <= rtol:
                 break
-            V[k + 1] = w / H[k + 1, k]
-        x = x + V[:k_used].T @ y
+            V[k + 1] = w / breakdown
+        y = np.zeros(k_used)
+        for i in range(k_used - 1, -1, -1):  # back substitution
+            y[i] = (g[i] - _dot(H[i, i + 1:k_used], y[i + 1:k_used])) / H[i, i]
+        for i in range(k_used):
+            x = x + y[i] * V[i]
         if rel <= rtol:
             break
         r = b - matvec(x)
@@ -104,6 +119,7 @@ class ImplicitStepper:
         self.tol = float(cfg["implicit_tol"])
         self.max_newton = int(cfg["implicit_max_newton"])
         self.force_evaluations = 0
+        self.jacobians = 0
         self.rejected = 0
         self.failure = ""
 
@@ -122,46 +138,97 @@ class ImplicitStepper:
         return np.concatenate([w.vx[:n], w.vy[:n], w.om[:n]]), (vmax, imax, worst, wi, wj)
 
     # -- one Newton solve ----------------------------------------------------------
-    def _solve(self, n, qn, g1, dt, scale, w, counters):
-        """Positions at t + dt; returns (q, v(q), converged)."""
+    def _jacobian(self, n, q, g1, dt, w):
+        """J = I - dt M dF/dq at q (CSR) and its block-Jacobi preconditioner."""
+        m = self.model
+        x = q[:n].copy()
+        if m.period > 0.0:
+            D.wrap_all(n, x, m.period)
+        y = np.ascontiguousarray(q[n:2 * n])
+        th = np.ascontiguousarray(q[2 * n:])
+        D.particle_bodies(n, m, g1, th, w)
+        rows, cols, vals = force_jacobian(n, m, self.grid, x, y, th, w)
+        self.jacobians += 1
+        mob = np.concatenate([w.mut[:n], w.mut[:n], w.mur[:n]])
+        return system_matrix(n, rows, cols, vals, mob, dt)
+
+    def _linear_solve(self, J, b):
+        """J x = b by GMRES, right-preconditioned by the diagonal blocks of J."""
+        indptr, indices, data, inv = J
+        x, _rel = _gmres(lambda z: csr_matvec(indptr, indices, data, block_solve(inv, z)), b,
+                         rtol=1e-3, restart=40, max_restarts=3)
+        return block_solve(inv, x)
+
+    def _solve(self, n, qn, g1, dt, scale, w, counters, v_guess):
+        """Positions at t + dt; returns (q, v(q), converged).
+
+        Newton with the sparse Jacobian at every iterate, from the explicit predictor
+        ``q^n + dt v_guess`` (or q^n, whichever has the smaller residual); a
+        backtracking line search on the mean square scaled residual; converged when
+        the largest scaled residual is at most ``implicit_tol``.
+        """
         scratch = np.zeros(8, dtype=np.int64)
-        q = qn.copy()
-        v, _ = self._velocity(n, q, g1, w, scratch)
-        R = q - qn - dt * v
-        r_norm = _max_abs(scale * R)
+
+        def residual(q):
+            v, _ = self._velocity(n, q, g1, w, scratch)
+            R = q - qn - dt * v
+            sR = scale * R
+            return v, R, _max_abs(sR), _dot(sR, sR)
+
+        q = qn + dt * v_guess
+        v, R, r_max, r_sq = residual(q)
+        v_n, R_n, r_max_n, r_sq_n = residual(qn)
+        if not (r_sq <= r_sq_n):
+            q, v, R, r_max, r_sq = qn.copy(), v_n, R_n, r_max_n, r_sq_n
         for _ in range(self.max_newton):
-            if r_norm <= self.tol:
+            if r_max <= self.tol:
                 return q, v, True
-            if r_norm != r_norm:
+            if r_max != r_max:
                 return q, v, False
-            q_scale = 1.0 + np.sqrt(_dot(q, q) / q.shape[0])
-
-            def matvec(z, q=q, v=v):
-                dq = z / scale
-                nz = np.sqrt(_dot(dq, dq) / dq.shape[0])
-                if nz == 0.0:
-                    return z.copy()
-                eps = 1e-7 * q_scale / nz
-                vp, _ = self._velocity(n, q + eps * dq, g1, w, scratch)
-                return z - dt * scale * (vp - v) / eps
-
-            z, _rel = _gmres(matvec, -scale * R, rtol=0.1, restart=30, max_restarts=2)
-            d = z / scale
+            d = self._linear_solve(self._jacobian(n, q, g1, dt, w), -R)
             alpha = 1.0
-            while alpha >= 1.0 / 64:
+            while True:
                 qt = q + alpha * d
-                vt, _ = self._velocity(n, qt, g1, w, scratch)
-                Rt = qt - qn - dt * vt
-                rt = _max_abs(scale * Rt)
-                if rt < r_norm:
-                    q, v, R, r_norm = qt, vt, Rt, rt
+                vt, Rt, rt_max, rt_sq = residual(qt)
+                if rt_sq < r_sq:
                     break
                 alpha *= 0.5
-            else:
-                return q, v, False
-        return q, v, r_norm <= self.tol
+                if alpha < 1.0 / 16:
+                    return q, v, False
+            q, v, R, r_max, r_sq = qt, vt, Rt, rt_max, rt_sq
+        return q, v, r_max <= self.tol
 
     # -- stepping --------------------------------------------------------------------
+    def _adaptive_step(self, st, n, t, t_target, qn, g0, v0, scale, w, counters):
+        """One accepted step under the error bound (shorter retries as needed); sets
+        ``st.dt_next``.  Returns (status, q, v(q), g, dt, landed on t_target)."""
+        m = self.model
+        dt = st.dt_next if st.dt_next > 0.0 else m.dt_max
+        while True:
+            dt = min(dt, m.dt_max)
+            last = t + dt >= t_target
+            dt_step = t_target - t if last else dt
+            g1 = g0 + dt_step * st.gamma[:n]
+            q, v1, ok = self._solve(n, qn, g1, dt_step, scale, w, counters, v0)
+            if ok:
+                err = 0.5 * dt_step * _outline_speed(scale * (v1 - v0), n)
+                if err <= self.step_error:
+                    break
+                factor = max(0.2, 0.9 * np.sqrt(self.step_error / err))
+            else:
+                factor = 0.5
+            self.rejected += 1
+            dt = dt_step * factor
+            if dt < m.dt_min:
+                self.failure = "did not converge" if not ok else "needs a smaller step for its error bound"
+                return D.ERR_STEP, q, v1, g1, dt, last
+        # the next step from this one's error (a step shortened to land on t_target
+        # keeps the proposal it had)
+        grow = 2.0 if err == 0.0 else min(2.0, 0.9 * np.sqrt(self.step_error / err))
+        if not last or st.dt_next <= 0.0:
+            st.dt_next = max(dt_step * grow, m.dt_min)
+        return D.OK, q, v1, g1, dt_step, last
+
     def advance(self, st, t_target, counters):
         """Step ``st`` in place until ``t_target`` (reached exactly) or an error; returns
         the status tuple of ``dynamics.advance``."""
@@ -188,33 +255,18 @@ class ImplicitStepper:
                 return D.ERR_OVERLAP, n, next_id, t, wi, wj, worst
             rb = w.rb[:n].copy()
             scale = np.concatenate([np.ones(2 * n), rb])
-            dt = st.dt_next if st.dt_next > 0.0 else m.dt_max
-            while True:
-                dt = min(dt, m.dt_max)
-                last = t + dt >= t_target
-                dt_step = t_target - t if last else dt
+            if not m.adaptive:  # fixed step: no error control, a failed solve stops the run
+                last = t + m.dt_fixed >= t_target
+                dt_step = t_target - t if last else m.dt_fixed
                 g1 = g0 + dt_step * st.gamma[:n]
-                q, v1, ok = self._solve(n, qn, g1, dt_step, scale, w, counters)
-                if ok:
-                    dv = scale * (v1 - v0)
-                    err = 0.5 * dt_step * _outline_speed(dv, n)
-                    if err <= self.step_error:
-                        break
-                    factor = max(0.2, 0.9 * np.sqrt(self.step_error / err))
-                else:
-                    factor = 0.5
-                self.rejected += 1
-                dt = dt_step * factor
-                if dt < m.dt_min:
-                    why = "did not converge" if not ok else "needs a smaller step for its error bound"
-                    self.failure = why
-                    return D.ERR_STEP, n, next_id, t, imax, -1, dt
-            # accepted: the next step from this one's error (not shortened by landing)
-            grow = 2.0 if err == 0.0 else min(2.0, 0.9 * np.sqrt(self.step_error / err))
-            if not last:
-                st.dt_next = max(dt_step * grow, m.dt_min)
-            elif st.dt_next <= 0.0:
-                st.dt_next = max(dt_step * grow, m.dt_min)
+                q, v1, ok = self._solve(n, qn, g1, dt_step, scale, w, counters, v0)
+                if not ok:
+                    self.failure = f"did not converge at the fixed step dt_fixed = {m.dt_fixed:g}"
+                    return D.ERR_STEP, n, next_id, t, imax, -1, dt_step
+            else:
+                status, q, v1, g1, dt_step, last = self._adaptive_step(st, n, t, t_target, qn, g0, v0, scale, w, counters)
+                if status != D.OK:
+                    return status, n, next_id, t, imax, -1, dt_step
             st.x[:n] = q[:n]
             st.y[:n] = q[n:2 * n]
             st.theta[:n] = q[2 * n:]

@@ -1,0 +1,204 @@
+"""The implicit (backward Euler) integrator: its Jacobian, its order, the incremental
+potential, agreement with explicit Euler, failure, determinism and resume."""
+
+import filecmp
+
+import numpy as np
+import pytest
+
+from engine_helpers import forces, model_for, state
+from proliferate.contacts import rod_contact_force
+from proliferate.engine import Engine, SimulationError
+from proliferate.engine import dynamics as D
+from proliferate.engine.engine import State
+from proliferate.engine.jacobian import force_jacobian
+from proliferate.engine.model import new_work
+from proliferate.engine.simulation import Run
+
+
+def _cluster(shape, n=6, seed=3, a_d=2.0):
+    """n particles on a grid, each pressed about 4% of W into its neighbours along and
+    across, tilted by up to 0.15 rad (no exactly parallel sides)."""
+    rng = np.random.default_rng(seed)
+    W = np.sqrt(2 / a_d)
+    g = rng.uniform(0.45, 0.55, n)
+    L = 1.5 * a_d * W / 2
+    side = int(np.ceil(np.sqrt(n)))
+    k = np.arange(n)
+    x = (k % side) * (L - 0.04 * W)
+    y = (k // side) * (0.96 * W)
+    th = rng.uniform(-0.15, 0.15, n)
+    return x - x.mean(), y - y.mean(), th, g
+
+
+def _state(x, y, th, g, gamma=1.0):
+    st = State(len(x), 4 * len(x) + 64)
+    st.x[: st.n], st.y[: st.n], st.theta[: st.n], st.g[: st.n] = x, y, th, g
+    st.gamma[: st.n] = gamma
+    st.ids[: st.n] = np.arange(st.n)
+    st.next_id = st.n
+    return st
+
+
+BASE = dict(aspect=2.0, geometry="disk", disk_radius=20.0, seed=0, growth_rate_min=1.0, growth_rate_max=1.0)
+
+
+@pytest.mark.parametrize("shape", ["rod", "ellipse"])
+def test_sparse_jacobian_matches_central_differences_of_the_whole_force_field(shape):
+    cfg, model, grid = model_for(dict(BASE, shape=shape, rod_contact_point="closest"))
+    x, y, th, g = _cluster(shape)
+    n = len(x)
+    w = new_work(n)
+    D.particle_bodies(n, model, g, th, w)
+    rows, cols, vals = force_jacobian(n, model, grid, x, y, th, w)
+    K = np.zeros((3 * n, 3 * n))
+    np.add.at(K, (rows, cols), vals)
+    assert np.count_nonzero(K) > 0
+
+    def field(q):
+        st = state(q[:n], q[n:2 * n], q[2 * n:], g)
+        f = forces(st, model, grid)
+        return np.concatenate([f["fx"], f["fy"], f["tau"]])
+
+    q = np.concatenate([x, y, th])
+    h = 1e-6
+    ref = np.empty_like(K)
+    for k in range(3 * n):
+        e = np.zeros(3 * n)
+        e[k] = h
+        ref[:, k] = (field(q + e) - field(q - e)) / (2 * h)
+    scale = np.abs(ref).max()
+    assert np.allclose(K, ref, rtol=0, atol=1e-4 * scale)
+
+
+def _advance(cfg, st, t_end):
+    eng = Engine(cfg)
+    s = st.copy()
+    status, i, j, val, _work = eng.advance(s, t_end)
+    assert status == D.OK, eng.error_message(status, s, i, j, val)
+    return s, eng
+
+
+def _poses(st, n):
+    return np.concatenate([st.x[:n], st.y[:n], st.theta[:n]])
+
+
+@pytest.mark.parametrize("shape,n", [("rod", 2), ("rod", 10), ("ellipse", 2)])
+def test_agrees_with_explicit_euler_as_the_step_shrinks(shape, n):
+    """Both methods are first order: their difference at t = 0.002 halves with the step
+    (4e-6 -> 2e-6), so they converge to the same trajectory.  Newton is run to 1e-10
+    (at the default tolerance the explicit predictor already satisfies the implicit
+    equations at such steps, and the comparison would prove nothing).  Ten ellipses are
+    left out: there Newton does not converge to 1e-10 (docs/speed_accuracy.md,
+    "Implicit integrator")."""
+    x, y, th, g = _cluster(shape, n=n, seed=n)
+    st = _state(x, y, th, g)
+    cfg = dict(BASE, shape=shape)
+    diffs = []
+    for dt in (4e-6, 2e-6):
+        a, _ = _advance(dict(cfg, step_control="fixed", dt_fixed=dt), st, 0.002)
+        b, _ = _advance(dict(cfg, integrator="implicit", step_control="fixed", dt_fixed=dt, implicit_tol=1e-10), st, 0.002)
+        diffs.append(np.abs(_poses(a, n) - _poses(b, n)).max())
+    moved = np.abs(_poses(a, n) - _poses(st, n)).max()
+    assert moved > 1e-3  # the clump did move apart
+    assert 0 < diffs[1] < 1e-2 * moved
+    assert 1.7 < diffs[0] / diffs[1] < 2.3, diffs
+
+
+def test_first_order_in_dt_against_a_fine_reference():
+    """Eight pressed rods, errors at t = 0.002 for dt = 2e-5, 1e-5, 5e-6 (fixed steps)
+    against explicit Euler at dt = 1e-8: each halving halves the error."""
+    x, y, th, g = _cluster("rod", n=8, seed=5)
+    st = _state(x, y, th, g)
+    cfg = dict(BASE, shape="rod")
+    ref, _ = _advance(dict(cfg, step_control="fixed", dt_fixed=1e-8), st, 0.002)
+    errs = []
+    for dt in (2e-5, 1e-5, 5e-6):
+        s, _ = _advance(dict(cfg, integrator="implicit", step_control="fixed", dt_fixed=dt, implicit_tol=1e-10), st, 0.002)
+        errs.append(np.abs(np.concatenate([s.x[:8] - ref.x[:8], s.y[:8] - ref.y[:8]])).max())
+    ratios = [errs[0] / errs[1], errs[1] / errs[2]]
+    assert all(1.7 < r < 2.3 for r in ratios), (errs, ratios)
+
+
+def _hertz_energy(st, model):
+    """U = (Y/5) sqrt(R_c/2) h^{5/2} summed over touching rod pairs (the closest-point rule's
+    potential), through the public contact API."""
+    n = st.n
+    L = (1 + st.g[:n]) * model.a_d * model.width / 2
+    p = [(st.x[i], st.y[i], st.theta[i], L[i], model.width, model.rc) for i in range(n)]
+    U = 0.0
+    for i in range(n):
+        for j in range(i + 1, n):
+            h = rod_contact_force(p[i], p[j], model.stiffness, rule="closest")[4]
+            U += model.stiffness / 5 * np.sqrt(model.rc / 2) * max(h, 0.0) ** 2.5
+    return U
+
+
+def test_incremental_potential_decreases_in_every_accepted_step():
+    """Two rods in a T, 3% of W into each other, with the closest-point rule (a
+    conservative law whose closest points are unique here): E(q) = sum |r - r^n|^2 /
+    (2 dt mu_t) + (theta - theta^n)^2 / (2 dt mu_r) + U(q; g^{n+1}) is lower at the
+    accepted state than at the start of the step, for steps of 1e-3 (about a hundred
+    times the explicit stability limit of this contact)."""
+    from proliferate.shapes import rod
+
+    dt = 1e-3
+    cfg = dict(BASE, shape="rod", rod_contact_point="closest", integrator="implicit", step_control="fixed", dt_fixed=dt)
+    eng = Engine(cfg)
+    m = eng.model
+    L = 1.5 * m.a_d * m.width / 2
+    st = _state(np.array([0.0, 0.1]), np.array([0.0, 0.5 * m.width + 0.5 * L - 0.03 * m.width]),
+                np.array([0.0, np.pi / 2 + 0.05]), np.full(2, 0.5))
+    for _ in range(5):
+        before = st.copy()
+        status, i, j, val, _w = eng.advance(st, st.t + dt)
+        assert status == D.OK, eng.error_message(status, st, i, j, val)
+        n = st.n
+        grown = before.copy()
+        grown.g[:n] = st.g[:n]  # U at the end-of-step lengths (g^{n+1})
+        Ls = (1 + st.g[:n]) * m.a_d * m.width / 2
+        area = np.array([rod.area(Li, m.width, m.rc) for Li in Ls])
+        J = np.array([rod.polar_moment(Li, m.width, m.rc) for Li in Ls])
+        kinetic = (np.sum(((st.x[:n] - before.x[:n]) ** 2 + (st.y[:n] - before.y[:n]) ** 2) * m.friction * area)
+                   + np.sum((st.theta[:n] - before.theta[:n]) ** 2 * m.friction * J)) / (2 * dt)
+        E_after = kinetic + _hertz_energy(st, m)
+        E_before = _hertz_energy(grown, m)
+        assert E_before > 0 and E_after < E_before, (E_before, E_after)
+
+
+def test_a_solver_that_cannot_converge_stops_with_the_documented_error(tmp_path):
+    cfg = dict(BASE, shape="rod", integrator="implicit", implicit_max_newton=1, implicit_tol=1e-300,
+               dt_min=1e-4, t_end=0.2)
+    with pytest.raises(SimulationError, match="the implicit step did not converge.*implicit_max_newton"):
+        Run(cfg, str(tmp_path / "a.nc")).run()
+
+
+SMALL_IMPLICIT = dict(shape="ellipse", aspect=2.0, geometry="disk", disk_radius=5.0, t_end=0.8, seed=1,
+                      integrator="implicit", step_error=1e-2, progress_interval=1e9)
+
+
+def test_implicit_runs_are_the_same_bytes_for_any_thread_count(tmp_path):
+    a, b = str(tmp_path / "a.nc"), str(tmp_path / "b.nc")
+    Run(dict(SMALL_IMPLICIT, threads=1), a).run()
+    Run(dict(SMALL_IMPLICIT, threads=2), b).run()
+    assert filecmp.cmp(a, b, shallow=False)
+
+
+def test_an_interrupted_implicit_run_resumes_to_the_identical_file(tmp_path, monkeypatch):
+    ref, out = str(tmp_path / "ref.nc"), str(tmp_path / "out.nc")
+    Run(SMALL_IMPLICIT, ref).run()
+    calls = {"n": 0}
+    original = Engine.advance
+
+    def interrupted(self, st, t_target):
+        calls["n"] += 1
+        if calls["n"] == 5:
+            raise KeyboardInterrupt
+        return original(self, st, t_target)
+
+    monkeypatch.setattr(Engine, "advance", interrupted)
+    with pytest.raises(KeyboardInterrupt):
+        Run(dict(SMALL_IMPLICIT, checkpoint_interval=0), out).run()
+    monkeypatch.setattr(Engine, "advance", original)
+    Run(dict(SMALL_IMPLICIT, checkpoint_interval=0), out).run()
+    assert filecmp.cmp(out, ref, shallow=False)
