@@ -124,15 +124,19 @@ class ImplicitStepper:
         self.failure = ""
 
     # -- velocities of a trial state ---------------------------------------------
+    def _poses(self, n, q):
+        """(x, y, theta) arrays of the unknowns, x wrapped into the period (the unknowns
+        themselves stay unwrapped, so that R = q - q^n is continuous)."""
+        x = q[:n].copy()
+        if self.model.period > 0.0:
+            D.wrap_all(n, x, self.model.period)
+        return x, np.ascontiguousarray(q[n:2 * n]), np.ascontiguousarray(q[2 * n:])
+
     def _velocity(self, n, q, g, w, counters, count=False):
         """Velocities (3n,) at positions q (x may leave the period: it is wrapped for
         the cell lists only) and growth g; the speed bound and contact check too."""
         m = self.model
-        x = q[:n].copy()
-        if m.period > 0.0:
-            D.wrap_all(n, x, m.period)
-        y = np.ascontiguousarray(q[n:2 * n])
-        th = np.ascontiguousarray(q[2 * n:])
+        x, y, th = self._poses(n, q)
         vmax, imax, worst, wi, wj = D.velocities(n, m, self.grid, x, y, th, g, w, counters, count)
         self.force_evaluations += 1
         return np.concatenate([w.vx[:n], w.vy[:n], w.om[:n]]), (vmax, imax, worst, wi, wj)
@@ -141,11 +145,7 @@ class ImplicitStepper:
     def _jacobian(self, n, q, g1, dt, w):
         """J = I - dt M dF/dq at q (CSR) and its block-Jacobi preconditioner."""
         m = self.model
-        x = q[:n].copy()
-        if m.period > 0.0:
-            D.wrap_all(n, x, m.period)
-        y = np.ascontiguousarray(q[n:2 * n])
-        th = np.ascontiguousarray(q[2 * n:])
+        x, y, th = self._poses(n, q)
         D.particle_bodies(n, m, g1, th, w)
         rows, cols, vals = force_jacobian(n, m, self.grid, x, y, th, w)
         self.jacobians += 1

@@ -18,6 +18,16 @@ from .dynamics import wall_force
 from .neighbours import candidate_pairs, grid_around
 
 
+@jit(inline="always")
+def _nudged(dof, h, x, y, c, s, theta):
+    """A pose (x, y, cos, sin) moved by h along one degree of freedom."""
+    if dof == 0:
+        return x + h, y, c, s
+    if dof == 1:
+        return x, y + h, c, s
+    return x, y, np.cos(theta + h), np.sin(theta + h)
+
+
 @jit(parallel=True)
 def _pair_blocks(n, shape, rc, stiffness, centroid, x, y, th, c, s, hx, hy, first, pj, pdx, h_pos, h_ang):
     """Per candidate pair: d(fx, fy, tau_i, tau_j)/d(pose of i, then of j); kind."""
@@ -43,25 +53,13 @@ def _pair_blocks(n, shape, rc, stiffness, centroid, x, y, th, c, s, hx, hy, firs
                     continue
                 for side in range(2):
                     for dof in range(3):
+                        h = h_ang if dof == 2 else h_pos
                         xi_, yi_, ci_, si_ = x[i], y[i], c[i], s[i]
                         xj_, yj_, cj_, sj_ = xj, y[j], c[j], s[j]
-                        h = h_ang if dof == 2 else h_pos
                         if side == 0:
-                            if dof == 0:
-                                xi_ += h
-                            elif dof == 1:
-                                yi_ += h
-                            else:
-                                ci_ = np.cos(th[i] + h)
-                                si_ = np.sin(th[i] + h)
+                            xi_, yi_, ci_, si_ = _nudged(dof, h, xi_, yi_, ci_, si_, th[i])
                         else:
-                            if dof == 0:
-                                xj_ += h
-                            elif dof == 1:
-                                yj_ += h
-                            else:
-                                cj_ = np.cos(th[j] + h)
-                                sj_ = np.sin(th[j] + h)
+                            xj_, yj_, cj_, sj_ = _nudged(dof, h, xj_, yj_, cj_, sj_, th[j])
                         fx, fy, ti, tj, _cx, _cy, _h, _k = shape_kernels.pair(
                             shape, xi_, yi_, ci_, si_, hx[i], hy[i],
                             xj_, yj_, cj_, sj_, hx[j], hy[j], rc, stiffness, centroid, roots, entering,
@@ -143,15 +141,8 @@ def _wall_blocks(n, m, x, y, th, hx, hy, h_pos, h_ang):
         f0, t0, _a, _b, h0 = wall_force(m, x[i], y[i], c, s, hx[i], hy[i])
         touched = h0 > 0.0
         for dof in range(3):
-            xi, yi, ci, si = x[i], y[i], c, s
             h = h_ang if dof == 2 else h_pos
-            if dof == 0:
-                xi += h
-            elif dof == 1:
-                yi += h
-            else:
-                ci = np.cos(th[i] + h)
-                si = np.sin(th[i] + h)
+            xi, yi, ci, si = _nudged(dof, h, x[i], y[i], c, s, th[i])
             f, t, _a, _b, hh = wall_force(m, xi, yi, ci, si, hx[i], hy[i])
             touched = touched or hh > 0.0
             out[i, dof, 0] = (f - f0) / h

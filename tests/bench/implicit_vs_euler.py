@@ -1,0 +1,57 @@
+"""Explicit Euler against the implicit integrator on the default channel scene, in one
+run: wall time per unit of simulated time, steps, force evaluations, Jacobians and
+rejected steps, for rods (a_d 4) and ellipses (a_d 2) grown to t = 7 with Euler.
+
+Run: python tests/bench/implicit_vs_euler.py OUT.json [DURATION]   (a few minutes)
+The figures quoted in docs/speed_accuracy.md ("Implicit integrator") are this script's
+output (docs/implicit_bench.json).
+"""
+
+import json
+import sys
+import time
+
+from proliferate.engine import Engine, initial_state
+
+
+def grown(shape, a_d, t=7.0):
+    cfg = dict(shape=shape, aspect=a_d, geometry="channel", seed=0)
+    eng = Engine(cfg)
+    st = initial_state(eng.cfg)
+    eng.advance(st, t)
+    return cfg, st
+
+
+def measure(cfg, st, duration):
+    eng = Engine(cfg)
+    warm = st.copy()
+    eng.advance(warm, warm.t + 1e-3)  # compile outside the timing
+    eng.counters[:] = 0
+    if eng.implicit is not None:
+        eng.implicit.force_evaluations = eng.implicit.jacobians = eng.implicit.rejected = 0
+    s = st.copy()
+    t0 = time.perf_counter()
+    status, *_ = eng.advance(s, st.t + duration)
+    sec = time.perf_counter() - t0
+    out = {"integrator": cfg.get("integrator", "euler"), "status": int(status), "seconds": sec,
+           "seconds_per_unit_time": sec / duration, "steps": eng.steps, "n_particles": int(s.n)}
+    if eng.implicit is not None:
+        out.update(step_error=cfg["step_error"], force_evaluations=eng.implicit.force_evaluations,
+                   jacobians=eng.implicit.jacobians, rejected=eng.implicit.rejected)
+    return out
+
+
+def main(path, duration=0.05):
+    rows = []
+    for shape, a_d in (("rod", 4.0), ("ellipse", 2.0)):
+        base, st = grown(shape, a_d)
+        for extra in ({}, dict(integrator="implicit", step_error=1e-2), dict(integrator="implicit", step_error=3e-2)):
+            r = {"shape": shape, "a_d": a_d, "t_start": 7.0, "duration": duration, **measure(dict(base, **extra), st, duration)}
+            print(json.dumps(r), flush=True)
+            rows.append(r)
+    with open(path, "w") as fh:
+        json.dump(rows, fh, indent=1)
+
+
+if __name__ == "__main__":
+    main(sys.argv[1], *(float(v) for v in sys.argv[2:3]))
