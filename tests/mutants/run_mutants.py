@@ -28,7 +28,7 @@ MUTANTS = {
         "analysis/local_velocity.py", "return float(min(np.sqrt(v_par_sq / a_e)", "return float(max(np.sqrt(v_par_sq / a_e)",
         ["tests/test_analysis.py::test_viscous_flux_takes_the_smaller_rescaled_component"]),
     "touching-pair cell list too small": (
-        "analysis/pairs.py", "point_grid(x, y, 2 * rb.max(), period_x)", "point_grid(x, y, 1.2 * rb.max(), period_x)",
+        "analysis/pairs.py", "point_grid(x, y, 2 * w.rb.max(), period_x)", "point_grid(x, y, 1.2 * w.rb.max(), period_x)",
         ["tests/test_analysis.py::test_touching_pairs_match_polygon_outlines"]),
     "chord force pulls instead of pushing": (
         "contacts/forces.py", "        Fx = -stiffness * chy\n        Fy = stiffness * chx",
@@ -39,14 +39,13 @@ MUTANTS = {
         "ref_rate, _steps, ref, msg = _measure(ref_cfg, st0, 0.5 * duration, band)",
         ["tests/test_speed_accuracy.py::test_integrator_study_compares_against_the_reference_and_records_failures"]),
     "daughters placed at L/3": (
-        "engine/dynamics.py", "            x[k] = x[i] - 0.25 * Li * cx", "            x[k] = x[i] - 0.33 * Li * cx",
+        "engine/dynamics.py", "        p.x[k] = p.x[i] - 0.25 * Li * cx", "        p.x[k] = p.x[i] - 0.33 * Li * cx",
         ["tests/test_engine_physics.py::test_division_places_daughters_inside_the_mother"]),
     "outlets remove half a unit late": (
-        "engine/dynamics.py", "keep = abs(y[i]) <= fp[F_HALFLEN]", "keep = abs(y[i]) <= fp[F_HALFLEN] + 0.5",
+        "domains/kernels.py", "return abs(y) <= size", "return abs(y) <= size + 0.5",
         ["tests/test_engine_physics.py::test_particles_leaving_the_domain_are_removed_at_that_step_and_never_return"]),
     "perimeter removes 10% late": (
-        "engine/dynamics.py", "keep = x[i] * x[i] + y[i] * y[i] <= fp[F_RADIUS] * fp[F_RADIUS]",
-        "keep = x[i] * x[i] + y[i] * y[i] <= 1.21 * fp[F_RADIUS] * fp[F_RADIUS]",
+        "domains/kernels.py", "return x * x + y * y <= size * size", "return x * x + y * y <= 1.21 * size * size",
         ["tests/test_engine_physics.py::test_particles_leaving_the_domain_are_removed_at_that_step_and_never_return",
          "tests/test_engine_physics.py::test_removal_counter_counts_each_removed_particle_once"]),
     "walls 100x softer": (
@@ -62,7 +61,7 @@ MUTANTS = {
         "analysis/flow.py", "(tau * r[ok] ** 2)", "(tau * r[ok])",
         ["tests/test_statistics.py::test_disk_statistics_match_the_formulas_written_out"]),
     "walled channel analysed as periodic": (
-        "domains.py", 'if cfg["geometry"] == "channel" and not cfg["channel_walls"]:', 'if cfg["geometry"] == "channel":',
+        "domains/channel.py", 'return None if self.cfg.get("channel_walls") else self.width', "return self.width",
         ["tests/test_statistics.py::test_walled_channel_is_analysed_with_walls"]),
     "no refined dip test": (
         "contacts/ellipse.py", "if not (sg * fe < -err) and abs(fe) <= err:", "if False:",
