@@ -8,21 +8,18 @@ relative angle ``|phi_i - phi_j|`` is folded onto [0, 90] degrees (nematic symme
 import numpy as np
 
 from ..engine import dynamics as D
-from ..engine.model import Model, new_work
+from ..config import validate
+from ..engine.model import build, new_work
 from ..engine.neighbours import candidate_pairs, point_grid
 from ..shapes import PAIR_NONE, growth_progress
-from ..shapes import shape as shape_of
 
 
 def contact_model(shape, a_d):
-    """The engine's model reduced to what deciding contact needs (unit stiffness and
-    friction; no domain, no stepping)."""
-    sh = shape_of(shape)
-    W, rc = sh.sizes(a_d)
-    return Model(shape=sh.code, a_d=float(a_d), width=W, rc=rc, stiffness=1.0, friction=1.0, centroid=True,
-                 deep_counter=0, integrator=0, adaptive=False, dx_max=1.0, dt_min=1.0, dt_max=1.0, dt_fixed=1.0,
-                 seed=0, g_min=1.0, g_max=1.0, noise=0.0, max_measure=np.inf, max_n=0, domain=0,
-                 removal_size=0.0, wall_x=0.0, period=0.0)
+    """The engine's model of a run of this shape and a_d, reduced to deciding contact:
+    unit stiffness and friction, the force at the load centroid (the kind of a pair
+    does not depend on either)."""
+    model, _grid = build(validate(dict(shape=shape, aspect=float(a_d), geometry="colony")))
+    return model._replace(stiffness=1.0, friction=1.0, centroid=True)
 
 
 def touching_pairs(x, y, theta, length, shape, a_d, period_x=None):
