@@ -12,12 +12,13 @@ contact laws this is the stationary point of the incremental potential
 ``sum |r - r^n|^2 / (2 dt mu_t) + (theta - theta^n)^2 / (2 dt mu_r) + U(q; g')``; it is
 stable for any step.
 
-Solver: Newton's method with the sparse Jacobian ``J = I - dt M dF/dq`` (the contact
-blocks of every touching pair from forward differences of the pair kernel,
-``engine.jacobian``), factorised by SuperLU (serial: the same result for any thread
-count) and reused while the residual falls by half per iteration; a backtracking line
-search on the largest residual in scaled unknowns (rotations times the bounding radius,
-so that every component is an outline-point displacement).
+Solver: Newton's method from the explicit predictor (or q^n, whichever has the smaller
+residual), with the sparse Jacobian ``J = I - dt M dF/dq`` built afresh at every iterate
+(the contact blocks of every touching pair from forward differences of the pair kernel,
+``engine.jacobian``), solved by restarted GMRES right-preconditioned with the
+per-particle 3x3 diagonal blocks (serial sums: the same result for any thread count); a
+backtracking line search on the mean square residual in scaled unknowns (rotations
+times the bounding radius, so that every component is an outline-point displacement).
 
 Convergence, in physical units: the residual displacement of every outline point
 ``|R_x|, |R_y|, r_b |R_theta|`` at most ``implicit_tol`` (a length).  Step size, by
@@ -159,7 +160,7 @@ class ImplicitStepper:
                          rtol=1e-3, restart=40, max_restarts=3)
         return block_solve(inv, x)
 
-    def _solve(self, n, qn, g1, dt, scale, w, counters, v_guess):
+    def _solve(self, n, qn, g1, dt, scale, w, v_guess):
         """Positions at t + dt; returns (q, v(q), converged).
 
         Newton with the sparse Jacobian at every iterate, from the explicit predictor
@@ -199,7 +200,7 @@ class ImplicitStepper:
         return q, v, r_max <= self.tol
 
     # -- stepping --------------------------------------------------------------------
-    def _adaptive_step(self, st, n, t, t_target, qn, g0, v0, scale, w, counters):
+    def _adaptive_step(self, st, n, t, t_target, qn, g0, v0, scale, w):
         """One accepted step under the error bound (shorter retries as needed); sets
         ``st.dt_next``.  Returns (status, q, v(q), g, dt, landed on t_target)."""
         m = self.model
@@ -209,7 +210,7 @@ class ImplicitStepper:
             last = t + dt >= t_target
             dt_step = t_target - t if last else dt
             g1 = g0 + dt_step * st.gamma[:n]
-            q, v1, ok = self._solve(n, qn, g1, dt_step, scale, w, counters, v0)
+            q, v1, ok = self._solve(n, qn, g1, dt_step, scale, w, v0)
             if ok:
                 err = 0.5 * dt_step * _outline_speed(scale * (v1 - v0), n)
                 if err <= self.step_error:
@@ -259,12 +260,12 @@ class ImplicitStepper:
                 last = t + m.dt_fixed >= t_target
                 dt_step = t_target - t if last else m.dt_fixed
                 g1 = g0 + dt_step * st.gamma[:n]
-                q, v1, ok = self._solve(n, qn, g1, dt_step, scale, w, counters, v0)
+                q, v1, ok = self._solve(n, qn, g1, dt_step, scale, w, v0)
                 if not ok:
                     self.failure = f"did not converge at the fixed step dt_fixed = {m.dt_fixed:g}"
                     return D.ERR_STEP, n, next_id, t, imax, -1, dt_step
             else:
-                status, q, v1, g1, dt_step, last = self._adaptive_step(st, n, t, t_target, qn, g0, v0, scale, w, counters)
+                status, q, v1, g1, dt_step, last = self._adaptive_step(st, n, t, t_target, qn, g0, v0, scale, w)
                 if status != D.OK:
                     return status, n, next_id, t, imax, -1, dt_step
             st.x[:n] = q[:n]
