@@ -6,9 +6,9 @@ import xarray as xr
 
 from proliferate.engine.simulation import Run
 from proliferate.io import read_trajectory
-from proliferate.studies import channel, disk, local_velocity, packing
+from proliferate.studies import channel, disk, local_velocity, overlap, packing
 from proliferate.studies.aggregate import (
-    aggregate_channel, aggregate_disk, aggregate_local_velocity, aggregate_packing, aggregate_snapshots,
+    aggregate_channel, aggregate_disk, aggregate_local_velocity, aggregate_overlap, aggregate_packing, aggregate_snapshots,
 )
 
 
@@ -21,6 +21,7 @@ channel_statistics = _study(channel)
 disk_statistics = _study(disk)
 local_velocity_statistics = _study(local_velocity)
 packing_statistics = _study(packing)
+overlap_statistics = _study(overlap)
 
 
 @pytest.fixture(scope="module")
@@ -321,3 +322,24 @@ def test_runs_of_different_growth_laws_are_not_pooled(runs, tmp_path):
     assert float(xr.load_dataset(paths[0]).attrs["mean_growth_progress"]) == pytest.approx(0.4414, abs=1e-4)
     with pytest.raises(ValueError, match="disagree on mean_growth_progress"):
         aggregate_local_velocity(paths)
+
+
+def test_overlap_study_orders_its_statistics_and_flags_runs_outside_the_criterion(runs, tmp_path):
+    """Median <= p95 <= largest at the centre <= largest anywhere; a run is flagged
+    exactly when a bound is broken, and the aggregate names it."""
+    paths = []
+    for (shape, geometry), p in sorted(runs.items()):
+        ds = overlap_statistics(p, 3.0, 2.0)
+        v = {k: float(ds[k]) for k in ds.data_vars}
+        assert v["n_contacts_centre"] > 0 and v["n_frames"] > 1
+        assert 0 < v["overlap_median"] <= v["overlap_p95"] <= v["overlap_max_centre"] <= v["overlap_max"]
+        assert v["overlap_ok"] == int(v["overlap_median"] <= 0.02 and v["overlap_max"] <= 0.10 and v["n_deep"] == 0)
+        out = tmp_path / f"{shape}_{geometry}.nc"
+        # the rod channel run judged by a median bound below its own median: flagged
+        strict = (shape, geometry) == ("rod", "channel")
+        bound = 0.5 * v["overlap_median"] if strict else 0.02
+        overlap_statistics(p, 3.0, 2.0, median_bound=bound).to_netcdf(out)
+        paths.append(str(out))
+    agg = aggregate_overlap(paths)
+    assert agg["overlap_ok"].sel(geometry="channel", shape="rod").item() == 0
+    assert agg.attrs["flagged"] == "channel/rod/a_d=2/seed=1"

@@ -43,6 +43,7 @@ def test_dry_run_of_the_default_config_plans_every_run(workdir):
     assert jobs["packing_statistics"] == 16 and jobs["aggregate_packing"] == 1 and jobs["fig4_packing"] == 1
     assert jobs["local_velocity_statistics"] == 16 and jobs["aggregate_local_velocity"] == 1
     assert jobs["fig5_local_velocity"] == 1
+    assert jobs["overlap_statistics"] == 16 and jobs["aggregate_overlap"] == 1 and jobs["diag_overlap"] == 1
     assert jobs["animation"] == 2  # one channel run, one disk run
 
 

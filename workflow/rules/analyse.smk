@@ -148,3 +148,37 @@ rule aggregate_local_velocity:
         "../envs/proliferate.yaml"
     script:
         "../scripts/aggregate_local_velocity.py"
+
+
+rule overlap_statistics:
+    output:
+        "results/stats/overlap/{shape}_{geometry}_ad{aspect}_seed{seed}.nc",
+    input:
+        traj="results/runs/{shape}_{geometry}_ad{aspect}_seed{seed}.nc",
+        src=package_sources(ANALYSIS_SOURCES),
+    params:
+        analysis=analysis_params,
+    log:
+        "logs/overlap_statistics/{shape}_{geometry}_ad{aspect}_seed{seed}.log",
+    benchmark:
+        "benchmarks/overlap_statistics/{shape}_{geometry}_ad{aspect}_seed{seed}.tsv"
+    conda:
+        "../envs/proliferate.yaml"
+    script:
+        "../scripts/overlap_statistics.py"
+
+
+rule aggregate_overlap:
+    output:
+        "results/aggregates/overlap.nc",
+    input:
+        stats=overlap_stats(),
+        src=package_sources(("studies",)),
+    log:
+        "logs/aggregate_overlap.log",
+    benchmark:
+        "benchmarks/aggregate_overlap.tsv"
+    conda:
+        "../envs/proliferate.yaml"
+    script:
+        "../scripts/aggregate_overlap.py"

@@ -39,7 +39,8 @@ wildcard_constraints:
 
 
 ANALYSIS_DEFAULTS = {"steady_state_from": 10.0, "centre_band": 3.0, "profile_bins": 12, "flow_lag": 0.2,
-                     "local_velocity_lag": 0.1, "local_velocity_neighbours": 20}
+                     "local_velocity_lag": 0.1, "local_velocity_neighbours": 20,
+                     "overlap_median_bound": 0.02, "overlap_largest_bound": 0.10}
 ANIMATION = dict({"every": 1, "fps": 12}, **(config.get("animation") or {}))
 ANALYSIS = dict(ANALYSIS_DEFAULTS, **(config.get("analysis") or {}))
 
@@ -115,6 +116,10 @@ def local_velocity_stats():
     return [f"results/stats/local_velocity/{run_name(*r)}.nc" for r in grid_runs()]
 
 
+def overlap_stats():
+    return [f"results/stats/overlap/{run_name(*r)}.nc" for r in grid_runs()]
+
+
 def animated_runs():
     """Runs to animate: those of the config's list that are in the grid (a config given
     with --configfile inherits the default's list, which must not add simulations), else
@@ -153,6 +158,7 @@ def all_figures():
     if channel_stats():
         figs += [f"results/figures/fig4_packing.{ext}" for ext in ("png", "pdf")]
     figs += [f"results/figures/fig5_local_velocity.{ext}" for ext in ("png", "pdf")]
+    figs += [f"results/figures/diag_overlap.{ext}" for ext in ("png", "pdf")]
     figs += [f"results/animations/{name}.gif" for name in animated_runs()]
     return figs
 

@@ -117,3 +117,23 @@ rule animation:
         "../envs/proliferate.yaml"
     script:
         "../scripts/animation.py"
+
+
+rule diag_overlap:
+    output:
+        report(
+            multiext("results/figures/diag_overlap", ".png", ".pdf"),
+            caption="../report/diag_overlap.rst",
+            category="Diagnostics",
+        ),
+    input:
+        overlap="results/aggregates/overlap.nc",
+        src=package_sources(PLOT_SOURCES),
+    log:
+        "logs/figures/diag_overlap.log",
+    benchmark:
+        "benchmarks/figures/diag_overlap.tsv"
+    conda:
+        "../envs/proliferate.yaml"
+    script:
+        "../scripts/diag_overlap.py"

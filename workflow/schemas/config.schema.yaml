@@ -38,6 +38,8 @@ properties:
       flow_lag: {type: number, exclusiveMinimum: 0, description: "lag tau of the finite-difference velocities in the disk"}
       local_velocity_lag: {type: number, exclusiveMinimum: 0, description: "time between the two frames of the local velocities (paper: 0.1)"}
       local_velocity_neighbours: {type: integer, minimum: 3, description: "nearest neighbours defining the co-moving frame (paper: 20)"}
+      overlap_median_bound: {type: number, exclusiveMinimum: 0, description: "stiffness criterion: largest median overlap depth at the centre, in W (MODEL.md: 0.02)"}
+      overlap_largest_bound: {type: number, exclusiveMinimum: 0, description: "stiffness criterion: largest overlap depth anywhere, in W"}
   speed_accuracy:
     type: object
     description: "overrides of proliferate.speed_accuracy.DEFAULTS, per study; checked by proliferate.speed_accuracy.settings"

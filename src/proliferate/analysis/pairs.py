@@ -22,8 +22,14 @@ def contact_model(shape, a_d):
     return model._replace(stiffness=1.0, friction=1.0, centroid=True)
 
 
-def touching_pairs(x, y, theta, length, shape, a_d, period_x=None):
-    """(i, j) of the touching pairs of one frame."""
+def frame_contacts(x, y, theta, length, shape, a_d, period_x=None):
+    """Every touching pair of one frame, through the engine's own pair kernels at unit
+    stiffness: ``i, j`` (j's image is ``dx`` away across a periodic side), ``kind``
+    (``shapes.PAIR_*``), ``x`` the positions the kernels saw (wrapped into one period),
+    ``measure`` (the engine's contact measure, an absolute length:
+    rods the overlap ``2 R_c - |delta|``, ellipses the total chord), the unit-stiffness
+    force on ``i`` (``fx, fy``) and the contact point (``cx, cy``)."""
+    x = np.ascontiguousarray(x, dtype=float)
     y = np.ascontiguousarray(y, dtype=float)
     theta = np.ascontiguousarray(theta, dtype=float)
     n = len(x)
@@ -31,14 +37,23 @@ def touching_pairs(x, y, theta, length, shape, a_d, period_x=None):
     g = growth_progress(length, a_d, m.width)
     w = new_work(n)
     D.particle_bodies(n, m, g, theta, w)
-    x, x0, y0, cell, nx, ny, period = point_grid(x, y, 2 * w.rb.max(), period_x)
+    xs, x0, y0, cell, nx, ny, period = point_grid(x, y, 2 * w.rb.max(), period_x)
     if period and nx < 3:
         raise ValueError("channel too narrow for the cell lists")
-    first, pj, pdx = candidate_pairs(n, x, y, w.rb, x0, y0, cell, nx, ny, period)
-    _out, kind, _m = D.pair_forces(n, m, x, y, w, first, pj, pdx)
+    first, pj, pdx = candidate_pairs(n, xs, y, w.rb, x0, y0, cell, nx, ny, period)
+    out, kind, measure = D.pair_forces(n, m, xs, y, w, first, pj, pdx)
     pi = np.repeat(np.arange(n), np.diff(first))
     keep = kind != PAIR_NONE
-    return pi[keep], pj[keep]
+    i = pi[keep]
+    return {"i": i, "j": pj[keep], "x": xs, "y": y, "dx": pdx[keep], "kind": kind[keep], "measure": measure[keep],
+            "fx": out[keep, 0], "fy": out[keep, 1],
+            "cx": xs[i] + out[keep, 4], "cy": y[i] + out[keep, 5]}
+
+
+def touching_pairs(x, y, theta, length, shape, a_d, period_x=None):
+    """(i, j) of the touching pairs of one frame."""
+    c = frame_contacts(x, y, theta, length, shape, a_d, period_x)
+    return c["i"], c["j"]
 
 
 def folded_angle_deg(theta_i, theta_j):

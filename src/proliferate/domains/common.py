@@ -53,6 +53,12 @@ class Domain:
         """Lower-left corners (k, 2) of the square boxes wholly inside the domain."""
         raise NotImplementedError
 
+    def centre_mask(self, x, y, band):
+        """Particles or points within ``band`` of the centre: of the middle line y = 0
+        along a channel, of the origin in a radial domain."""
+        x, y = np.asarray(x), np.asarray(y)
+        return np.hypot(x, y) < band if self.radial else np.abs(y) < band
+
     def sampling_radius(self, frame=None):
         """Radius of the region radial statistics may use (radial domains)."""
         raise NotImplementedError

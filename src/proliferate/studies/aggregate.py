@@ -154,3 +154,14 @@ def aggregate_local_velocity(paths, low=0.10, top=0.01):
         agg[f"sketch_{key}"] = ds[f"sketch_{key}"]
     agg.attrs.update(ds.attrs)
     return agg
+
+
+def aggregate_overlap(paths):
+    """Overlap statistics of every run over (geometry, shape, a_d, seed)
+    (``studies.overlap``); ``flagged`` lists the runs outside the criterion."""
+    ds = aggregate_runs(paths, by_geometry=True)
+    bad = ds["overlap_ok"].where(np.isfinite(ds["overlap_ok"])) == 0
+    names = [f"{g}/{s}/a_d={a:g}/seed={k}" for g, s, a, k in
+             bad.where(bad, drop=True).stack(run=bad.dims).dropna("run").run.values] if bool(bad.any()) else []
+    ds.attrs["flagged"] = "; ".join(names)
+    return ds
