@@ -343,3 +343,37 @@ def test_overlap_study_orders_its_statistics_and_flags_runs_outside_the_criterio
     agg = aggregate_overlap(paths)
     assert agg["overlap_ok"].sel(geometry="channel", shape="rod").item() == 0
     assert agg.attrs["flagged"] == "channel/rod/a_d=2/seed=1"
+
+
+def _disk_row(seed, corr, pairs, r, **scalars):
+    ds = xr.Dataset({"corr": ("r", corr), "corr_pairs": ("r", pairs),
+                     **{k: ((), v) for k, v in scalars.items()}}, coords={"r": r})
+    ds.attrs.update(shape="rod", aspect=2.0, seed=seed)
+    return ds
+
+
+def test_disk_aggregate_fits_the_seed_pooled_correlation():
+    """Two seeds with different microdomain sizes, one with three times the pairs: the
+    aggregate fits the pair-weighted mean c(r) (pooled by hand here), which the mean of
+    the two seeds' own fits is not; scalars get their between-seed spread."""
+    from proliferate.analysis import damped_oscillation, fit_damped_oscillation
+
+    r = np.arange(0.75, 12, 0.5)
+    cases = [(damped_oscillation(r, 0.9, 0.5, 0.35), np.full_like(r, 300.0)),
+             (damped_oscillation(r, 0.9, 1.2, 0.35), np.full_like(r, 100.0))]
+    fits = [fit_damped_oscillation(r, c, weights=w) for c, w in cases]
+    rows = [_disk_row(k, c, w, r, dr_vr=0.3 + 0.1 * k, v_dev=0.5, xi_global=0.6,
+                      corr_a=fits[k]["a"], corr_omega=fits[k]["omega"], corr_mu=fits[k]["mu"])
+            for k, (c, w) in enumerate(cases)]
+    agg = aggregate_disk(rows)
+    pooled = (300 * cases[0][0] + 100 * cases[1][0]) / 400
+    assert agg["corr_pooled"].sel(shape="rod", a_d=2.0).values == pytest.approx(pooled, rel=1e-12)
+    ref = fit_damped_oscillation(r, pooled, weights=np.full_like(r, 400.0))
+    got = {k: float(agg[f"fit_{k}"].sel(shape="rod", a_d=2.0)) for k in ("a", "omega", "mu")}
+    assert got == pytest.approx({k: ref[k] for k in got}, rel=1e-9)
+    mean_of_fits = {k: np.mean([f[k] for f in fits]) for k in got}
+    assert abs(mean_of_fits["omega"] - got["omega"]) > 0.05  # the old way is measurably off
+    assert float(agg["fit_decay_length"].sel(shape="rod", a_d=2.0)) == pytest.approx(1 / (got["omega"] * got["mu"]))
+    assert float(agg["dr_vr_seed_std"].sel(shape="rod", a_d=2.0)) == pytest.approx(np.std([0.3, 0.4], ddof=1))
+    one = aggregate_disk(rows[:1])
+    assert np.isnan(float(one["dr_vr_seed_std"].sel(shape="rod", a_d=2.0)))  # one seed: no spread

@@ -51,18 +51,66 @@ def aggregate_runs(paths, by_geometry=False):
     return ds
 
 
+def seed_spread(da):
+    """Standard deviation between seeds (ddof = 1; NaN with fewer than two finite)."""
+    n = np.isfinite(da).sum("seed")
+    return da.std("seed", skipna=True, ddof=1).where(n >= 2)
+
+
+def with_seed_spread(ds, names=None):
+    """Add ``{name}_seed_std`` for every variable with a ``seed`` axis (or ``names``)."""
+    for name in names or [v for v in ds.data_vars if "seed" in ds[v].dims]:
+        attrs = dict(ds[name].attrs, long_name=f"spread between seeds of {name} (standard deviation, ddof 1; NaN with one seed)")
+        ds[f"{name}_seed_std"] = seed_spread(ds[name]).assign_attrs(attrs)
+    return ds
+
+
 def aggregate_channel(paths):
     """Channel statistics of the grid over (shape, a_d, seed): ``Q_yy``, ``sigma_xx``,
-    ``sigma_yy``, ``dvy_dy`` (time means), ``*_time_std``, ``sigma_yy_profile(y)``."""
+    ``sigma_yy``, ``dvy_dy`` (time means), ``*_time_std``, ``sigma_yy_profile(y)``, the
+    ratio ``stress_anisotropy`` and the spread between seeds ``*_seed_std``."""
     ds = aggregate_runs(paths)
     names = {f"{n}_mean": n for n in ("Q_yy", "sigma_xx", "sigma_yy", "dvy_dy")}
     names.update({f"{n}_std": f"{n}_time_std" for n in ("Q_yy", "sigma_xx", "sigma_yy")})
-    return ds.rename(names)
+    ds = ds.rename(names)
+    ds["stress_anisotropy"] = (ds["sigma_xx"] / ds["sigma_yy"]).assign_attrs(
+        units="1", long_name="sigma_xx / sigma_yy at the centre (time means)")
+    return with_seed_spread(ds, ["Q_yy", "sigma_xx", "sigma_yy", "dvy_dy", "stress_anisotropy"])
 
 
 def aggregate_disk(paths):
-    """Disk statistics of the grid over (shape, a_d, seed) (see ``studies.disk.study``)."""
-    return aggregate_runs(paths)
+    """Disk statistics of the grid over (shape, a_d, seed) (see ``studies.disk.study``),
+    their spread between seeds (``*_seed_std``), and the fit of the seed-pooled
+    correlation: ``corr_pooled(shape, a_d, r)`` (pair-weighted mean over seeds) and its
+    damped-oscillation fit ``fit_a``, ``fit_omega``, ``fit_mu`` with standard errors,
+    ``fit_decay_length`` = 1/(omega mu) and ``fit_resolved`` (Figure 3E/F)."""
+    ds = aggregate_runs(paths)
+    ds = with_seed_spread(ds, ["dr_vr", "v_dev", "xi_global", "corr_a", "corr_omega", "corr_mu"])
+    pairs = ds["corr_pairs"].fillna(0.0)
+    total = pairs.sum("seed")
+    ds["corr_pooled"] = ((ds["corr"].fillna(0.0) * pairs).sum("seed") / total.where(total > 0)).assign_attrs(
+        units="1", long_name="orientation correlation pooled over seeds (pair-weighted)")
+    ds["corr_pooled_pairs"] = total.assign_attrs(units="1", long_name="pairs per bin, pooled over frames and seeds")
+    keys = ("a", "omega", "mu", "a_err", "omega_err", "mu_err", "resolved")
+    fits = {k: np.full((ds.sizes["shape"], ds.sizes["a_d"]), np.nan) for k in keys}
+    for i, shape in enumerate(ds["shape"].values):
+        for j, a_d in enumerate(ds["a_d"].values):
+            c = ds["corr_pooled"].sel(shape=shape, a_d=a_d).values
+            w = ds["corr_pooled_pairs"].sel(shape=shape, a_d=a_d).values
+            try:
+                fit = A.fit_damped_oscillation(ds["r"].values, c, weights=w)
+            except ValueError:
+                continue  # fewer than four bins: no fit, NaN
+            for k in keys:
+                fits[k][i, j] = float(fit[k])
+    long = {"a": "amplitude a", "omega": "wavenumber omega", "mu": "relative damping mu"}
+    for k in ("a", "omega", "mu"):
+        ds[f"fit_{k}"] = (("shape", "a_d"), fits[k], {"units": "1", "long_name": f"fit of the pooled c(r): {long[k]}"})
+        ds[f"fit_{k}_err"] = (("shape", "a_d"), fits[f"{k}_err"], {"units": "1", "long_name": f"standard error of fit_{k}"})
+    ds["fit_decay_length"] = (1.0 / (ds["fit_omega"] * ds["fit_mu"])).assign_attrs(
+        units="1", long_name="decay length 1/(omega mu) of the pooled fit")
+    ds["fit_resolved"] = (("shape", "a_d"), fits["resolved"], {"units": "1", "long_name": "1 if the pooled fit's decay length reaches the bin spacing"})
+    return ds
 
 
 def aggregate_snapshots(paths):
@@ -150,6 +198,23 @@ def aggregate_local_velocity(paths, low=0.10, top=0.01):
     )
     agg["a_e"] = ("a_d", ensemble_aspect(ds.a_d.values, mean_g),
                   {"units": "1", "long_name": f"ensemble aspect (1 + <g>) a_d / 2, <g> = {mean_g:.4f} from the growth-rate bounds"})
+    # the same statistics seed by seed (geometries pooled), for their spread
+    per_seed = {name: np.full((len(ds.shape), len(ds.a_d), len(ds.seed), 2), np.nan) for name in names}
+    for i, shape in enumerate(ds.shape.values):
+        for j, a_d in enumerate(ds.a_d.values):
+            for k, seed in enumerate(ds.seed.values):
+                sums = {key: ds[f"{key}_sum" if key != "n" else "n"].sel(shape=shape, a_d=a_d, seed=seed).sum("geometry", skipna=True).values
+                        for key in ("n", "v_par_sq", "v_perp_sq", "order")}
+                if sums["n"].sum() <= 0:
+                    continue
+                stats = A.binned_tail_statistics(sums, ensemble_aspect(float(a_d), mean_g), low=low, top=top)
+                for s_, subset in enumerate(subsets):
+                    for name in names:
+                        per_seed[name][i, j, k, s_] = stats[subset][name]
+    for name in names[:-1]:
+        spread = seed_spread(xr.DataArray(per_seed[name], dims=("shape", "a_d", "seed", "subset")))
+        agg[f"{name}_seed_std"] = (("shape", "a_d", "subset"), spread.values,
+                                   {"units": "1", "long_name": f"spread between seeds of {name} (each seed's runs pooled; NaN with one seed)"})
     for key in ("x", "y", "vx", "vy", "theta", "length", "local_order", "width", "corner_radius"):
         agg[f"sketch_{key}"] = ds[f"sketch_{key}"]
     agg.attrs.update(ds.attrs)
@@ -159,7 +224,7 @@ def aggregate_local_velocity(paths, low=0.10, top=0.01):
 def aggregate_overlap(paths):
     """Overlap statistics of every run over (geometry, shape, a_d, seed)
     (``studies.overlap``); ``flagged`` lists the runs outside the criterion."""
-    ds = aggregate_runs(paths, by_geometry=True)
+    ds = with_seed_spread(aggregate_runs(paths, by_geometry=True), ["overlap_median", "overlap_p95", "overlap_max"])
     bad = ds["overlap_ok"].where(np.isfinite(ds["overlap_ok"])) == 0
     names = [f"{g}/{s}/a_d={a:g}/seed={k}" for g, s, a, k in
              bad.where(bad, drop=True).stack(run=bad.dims).dropna("run").run.values] if bool(bad.any()) else []
