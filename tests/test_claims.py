@@ -1,0 +1,90 @@
+"""The claims report (``proliferate.claims``) on aggregates built by hand."""
+
+import numpy as np
+import xarray as xr
+
+from proliferate import claims as C
+from proliferate.studies.aggregate import with_seed_spread
+
+ASPECTS = [0.5, 1.0, 2.0, 4.0]
+
+
+def _channel(q_of, seeds=(0, 1, 2), jitter=0.01, time_std=0.05):
+    """A channel aggregate with Q_yy = q_of(shape, a_d) + seed jitter."""
+    shapes = ["ellipse", "rod"]
+    rng = np.random.default_rng(0)
+    q = np.array([[[q_of(s, a) + jitter * rng.standard_normal() for _ in seeds] for a in ASPECTS] for s in shapes])
+    ones = np.ones_like(q)
+    ds = xr.Dataset({"Q_yy": (("shape", "a_d", "seed"), q), "Q_yy_time_std": (("shape", "a_d", "seed"), time_std * ones),
+                     "sigma_xx": (("shape", "a_d", "seed"), -80 * ones), "sigma_yy": (("shape", "a_d", "seed"), -70 * ones),
+                     "sigma_xx_time_std": (("shape", "a_d", "seed"), ones), "sigma_yy_time_std": (("shape", "a_d", "seed"), ones)},
+                    coords={"shape": shapes, "a_d": ASPECTS, "seed": list(seeds)})
+    ds["stress_anisotropy"] = ds["sigma_xx"] / ds["sigma_yy"]
+    return with_seed_spread(ds, ["Q_yy", "sigma_xx", "sigma_yy", "stress_anisotropy"])
+
+
+def _overlap(bad=()):
+    shapes, geoms = ["ellipse", "rod"], ["channel", "disk"]
+    ok = np.ones((2, 2, len(ASPECTS), 1))
+    for g, s, a in bad:
+        ok[geoms.index(g), shapes.index(s), ASPECTS.index(a), 0] = 0
+    ds = xr.Dataset({"overlap_ok": (("geometry", "shape", "a_d", "seed"), ok),
+                     "overlap_median": (("geometry", "shape", "a_d", "seed"), 0.01 * ok),
+                     "overlap_max": (("geometry", "shape", "a_d", "seed"), 0.05 * ok)},
+                    coords={"geometry": geoms, "shape": shapes, "a_d": ASPECTS, "seed": [0]})
+    ds.attrs.update(median_bound=0.02, largest_bound=0.1)
+    return ds
+
+
+def _row(rows, key):
+    return next(r for r in rows if r["claim"].key == key)
+
+
+def _q_sign(shape, a):
+    return 0.8 if a > 4 / 3 else -0.6
+
+
+def test_effects_decide_by_twice_the_noise():
+    assert C.Effect("x", 0.3, 0.1, "k").verdict == C.HOLDS
+    assert C.Effect("x", -0.3, 0.1, "k").verdict == C.FAILS
+    assert C.Effect("x", 0.15, 0.1, "k").verdict == C.OPEN
+    assert C.Effect("x", 0.3, np.nan, "k").verdict == C.OPEN  # no noise estimate: never a verdict
+
+
+def test_sign_claim_holds_fails_and_is_open_as_the_data_say():
+    rows, _ = C.evaluate({"channel": _channel(_q_sign)})
+    assert _row(rows, "Q_yy_sign")["verdict"] == C.HOLDS
+    # the rods' Q_yy at a_d = 2 has the wrong sign, far beyond the seed spread
+    rows, _ = C.evaluate({"channel": _channel(lambda s, a: -0.5 if (s, a) == ("rod", 2.0) else _q_sign(s, a))})
+    r = _row(rows, "Q_yy_sign")
+    assert r["verdict"] == C.FAILS and "rod a_d=2" in r["reason"]
+    # a wrong sign within the seed spread: not resolved
+    rows, _ = C.evaluate({"channel": _channel(lambda s, a: -0.005 if (s, a) == ("rod", 2.0) else _q_sign(s, a), jitter=0.05)})
+    assert _row(rows, "Q_yy_sign")["verdict"] == C.OPEN
+
+
+def test_one_seed_uses_the_time_spread_and_says_so():
+    rows, _ = C.evaluate({"channel": _channel(_q_sign, seeds=(0,))})
+    r = _row(rows, "Q_yy_sign")
+    assert r["verdict"] == C.HOLDS and "time std of one run" in r["reason"]
+    rows, _ = C.evaluate({"channel": _channel(_q_sign, seeds=(0,), time_std=0.5)})  # noisy runs
+    assert _row(rows, "Q_yy_sign")["verdict"] == C.OPEN
+
+
+def test_a_claim_using_a_flagged_run_is_not_resolved():
+    agg = {"channel": _channel(_q_sign), "overlap": _overlap(bad=[("channel", "rod", 4.0)])}
+    rows, flagged = C.evaluate(agg)
+    assert flagged == {("channel", "rod", 4.0)}
+    r = _row(rows, "Q_yy_sign")
+    assert r["verdict"] == C.OPEN and "outside the overlap criterion" in r["reason"]
+    text = C.report_markdown(agg)
+    assert "Runs outside it: channel rod a_d=4." in text
+
+
+def test_report_has_one_row_per_claim_and_survives_missing_aggregates():
+    text = C.report_markdown({"channel": _channel(_q_sign), "overlap": _overlap()})
+    table = [line for line in text.splitlines() if line.startswith("| ") and not line.startswith("| figure")]
+    assert len(table) == len(C.CLAIMS)
+    for line in table:  # every row has its seven cells: pipes in the text are escaped
+        assert len([c for c in line.replace("\\|", "").split("|")]) == 9
+    assert "aggregate missing" in text  # no disk, packing or local-velocity aggregate here
