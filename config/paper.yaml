@@ -11,6 +11,9 @@ grid:
   seeds: [0, 1, 2, 3, 4]
 simulation:
   t_end: 20.0
+  # central pressure ~11x (channel) and ~5.6x (disk) the default channel's: contacts
+  # stiffened by the same factor keep the overlaps as small (proliferate.stiffness)
+  stiffness_scaling: central_pressure
   channel_width: 40.0
   channel_length: 100.0
   disk_radius: 50.0

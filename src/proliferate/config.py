@@ -30,6 +30,7 @@ _GENERAL = {
     "n_initial": P(4, int, "number of randomly oriented particles at t = 0", minimum=1, maximum=1000, ours=True),
     "seed_radius": P(3.0, float, "initial particles are placed in a disk of this radius at the centre (a length, not a multiple of W)", "1", minimum=0.0, exclusive_minimum=True, ours=True),
     # mechanics
+    "stiffness_scaling": P("fixed", str, "fixed: the shape's stiffness key as given; central_pressure: that key times the scene's mean-field central pressure over the default channel's, so overlaps stay as small on every domain size (proliferate.stiffness)", choices=("fixed", "central_pressure"), ours=True),
     "friction": P(1.0, float, "substrate friction per unit area zeta (mu_t = 1/(zeta A), mu_r = 1/(zeta J))", minimum=0.0, exclusive_minimum=True, ours=True),
     # time stepping
     "integrator": P("euler", str, "explicit Euler, Heun (second order, two force evaluations per step), or implicit (backward Euler solved by Newton-GMRES, step set by step_error)", choices=("euler", "heun", "implicit"), ours=True),
@@ -146,6 +147,11 @@ def _check_domain(cfg):
     cell list): each domain says (``Domain.check``)."""
     cutoff = shapes.shape(cfg["shape"]).interaction_range(cfg["aspect"])
     domains.domain_class(cfg["geometry"]).check(cfg, cutoff)
+    if cfg["stiffness_scaling"] != "fixed":
+        try:
+            domains.domain(cfg).central_pressure(1.0, 1.0)
+        except ValueError as err:
+            raise ConfigError(f"'stiffness_scaling' = {cfg['stiffness_scaling']!r}: {err}") from None
 
 
 def load_yaml(path):

@@ -42,6 +42,10 @@ class Channel(Domain):
     def removal_size(self):
         return 0.5 * self.length
 
+    def central_pressure(self, growth_rate, friction):
+        # v_y = Lambda y, so dP/dy = -zeta Lambda y from P = 0 at y = +-L/2
+        return friction * growth_rate * (0.5 * self.length) ** 2 / 2.0
+
     def cell_grid(self, cutoff):
         nx = int(np.floor(self.width / cutoff))  # >= 3 (check)
         cell = self.width / nx

@@ -43,6 +43,12 @@ class Domain:
         around the particles at every force evaluation instead of fixed."""
         raise NotImplementedError
 
+    def central_pressure(self, growth_rate, friction):
+        """Mean-field pressure at the centre of a full, steadily growing domain: the
+        friction of the outflow integrated from the boundary, ``zeta Lambda s^2 / 2``
+        along a channel (``s`` its half length), ``zeta Lambda R^2 / 4`` in a disk."""
+        raise ValueError(f"a {self.name} has no boundary to set a central pressure; use stiffness_scaling: fixed")
+
     # -- config ------------------------------------------------------------------
     @classmethod
     def check(cls, cfg, cutoff):

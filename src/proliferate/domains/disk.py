@@ -25,6 +25,10 @@ class Disk(Domain):
     def removal_size(self):
         return self.radius
 
+    def central_pressure(self, growth_rate, friction):
+        # v_r = Lambda r / 2, so dP/dr = -zeta Lambda r / 2 from P = 0 at r = R
+        return friction * growth_rate * self.radius ** 2 / 4.0
+
     def cell_grid(self, cutoff):
         R = self.radius
         n = int(np.ceil((2 * R + 2 * cutoff) / cutoff))

@@ -13,6 +13,7 @@ import numpy as np
 from .._numba import jit
 from ..domains import domain
 from ..shapes import shape as shape_of
+from ..stiffness import effective_stiffness
 
 EULER, HEUN, IMPLICIT = 0, 1, 2
 INTEGRATORS = {"euler": EULER, "heun": HEUN, "implicit": IMPLICIT}
@@ -71,7 +72,7 @@ def build(cfg):
     x0, y0, cell, nx, ny, grows = dom.cell_grid(sh.interaction_range(a_d))
     period = float(dom.period_x or 0.0)
     model = Model(
-        shape=int(sh.code), a_d=a_d, width=W, rc=rc, stiffness=float(cfg[sh.stiffness_key]),
+        shape=int(sh.code), a_d=a_d, width=W, rc=rc, stiffness=effective_stiffness(cfg),
         friction=float(cfg["friction"]), centroid=cfg["rod_contact_point"] == "load_centroid",
         deep_counter=int(COUNTERS.index(sh.deep_counter)),
         integrator=int(INTEGRATORS[cfg["integrator"]]), adaptive=cfg["step_control"] == "adaptive",

@@ -147,6 +147,7 @@ class Run:
             "aspect": self.cfg["aspect"],
             "width": self.engine.width,
             "corner_radius": self.engine.corner_radius,
+            "contact_stiffness": float(self.engine.model.stiffness),  # after stiffness_scaling
         }
         for idx, name in enumerate(COUNTERS):
             attrs[name] = np.int64(self.counters[idx])
