@@ -120,6 +120,17 @@ def overlap_stats():
     return [f"results/stats/overlap/{run_name(*r)}.nc" for r in grid_runs()]
 
 
+def claims_inputs(wildcards=None):
+    """The aggregates the grid makes (a grid without disks has no disk aggregate)."""
+    out = {"packing": "results/aggregates/packing.nc", "local_velocity": "results/aggregates/local_velocity.nc",
+           "overlap": "results/aggregates/overlap.nc"}
+    if channel_stats():
+        out["channel"] = "results/aggregates/channel.nc"
+    if disk_stats():
+        out["disk"] = "results/aggregates/disk.nc"
+    return out
+
+
 def animated_runs():
     """Runs to animate: those of the config's list that are in the grid (a config given
     with --configfile inherits the default's list, which must not add simulations), else
