@@ -10,7 +10,12 @@ grid:
   geometry: [channel, disk]
   seeds: [0, 1, 2, 3, 4]
 simulation:
-  t_end: 20.0
+  # Window estimated, not yet measured at this scale: a colony of area ~6 (4 founders)
+  # fills area A at t ~ ln(A/6)/Lambda (Lambda = 0.684): the default channel (600) at
+  # 6.7, measured steady from 10 (scene-size study, docs/speed_accuracy.md), so 3.3 after
+  # filling; here the channel (4000) fills at 9.5 and the disk (7854) at 10.5, hence
+  # statistics from 14 and 8 lifetimes of them.
+  t_end: 22.0
   # central pressure ~11x (channel) and ~5.6x (disk) the default channel's: contacts
   # stiffened by the same factor keep the overlaps as small (proliferate.stiffness)
   stiffness_scaling: central_pressure
@@ -18,7 +23,7 @@ simulation:
   channel_length: 100.0
   disk_radius: 50.0
 analysis:
-  steady_state_from: 12.0
+  steady_state_from: 14.0
   centre_band: 6.0
 animation:
   every: 4
