@@ -277,7 +277,7 @@ def test_load_centroid_is_the_centroid_of_the_overlap_depth(kind):
         along = rng.uniform(-0.4, 0.4) * hx  # the facing sides overlap over most of their length
         c2 = along * u + (hy1 + hy2 + rng.uniform(0.2, 0.9) * 2 * r1[5]) * v
         r2 = (c2[0], c2[1], r1[2] + tilt) + other[3:]
-        sd, p1, p2 = rounded_rect_contact(r1, r2)
+        sd, p1, p2 = rounded_rect_contact(r1, r2, rule="load_centroid")
         assert sd == pytest.approx(frame_geometry(r1).distance(frame_geometry(r2)), abs=1e-12)
         reach = r1[5] + r2[5]
         if not 0 < sd < reach:

@@ -12,9 +12,9 @@ Rods (Hertz)::
     R_eff = R_c1 R_c2 / (R_c1 + R_c2)  (= R_c/2 for equal radii, the paper's law)
 
 applied at the midpoint of the two frame contact points.  Where along near-parallel
-facing sides those points sit is the contact-point rule: ``load_centroid`` (default,
-ours) uses the centroid of the overlap depth, ``closest`` the closest points (midpoint
-for exactly parallel sides); see ``rounded_rect.frame_contact``.
+facing sides those points sit is the contact-point rule: ``closest`` (default, the
+paper's) the closest points (midpoint for exactly parallel sides), ``load_centroid``
+(ours) the centroid of the overlap depth; see ``rounded_rect.frame_contact``.
 
 Ellipses (chord law): for each chord from an outline point where ellipse 1 enters
 ellipse 2 to the next point where it leaves (counter-clockwise along ellipse 1), a force
@@ -145,7 +145,7 @@ def _ellipse_pair_force(x1, y1, c1, s1, a1, b1, x2, y2, c2, s2, a2, b2, stiffnes
     return fx, fy, tau1, tau2, x1 + mxs / nchords, y1 + mys / nchords, total, kind, n
 
 
-def rod_contact_force(r1, r2, stiffness, rule="load_centroid"):
+def rod_contact_force(r1, r2, stiffness, rule="closest"):
     """Force on rod 1 from rod 2, ``r = (x, y, theta, length, width, corner_radius)``.
 
     Returns ``(force (2,), torque1, torque2, contact_point (2,), overlap)``.

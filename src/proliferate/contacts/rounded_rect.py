@@ -323,10 +323,10 @@ def frame_half_extents(length, width, corner_radius):
     return max(hx, 0.0), max(hy, 0.0)
 
 
-CONTACT_POINT_RULES = ("load_centroid", "closest")
+CONTACT_POINT_RULES = ("closest", "load_centroid")
 
 
-def rounded_rect_contact(r1, r2, rule="load_centroid"):
+def rounded_rect_contact(r1, r2, rule="closest"):
     """Contact of two rounded rectangles ``r = (cx, cy, theta, L, W, R_c)``.
 
     Returns ``(signed_distance, p1, p2)``: the distance between the inner frames (minus

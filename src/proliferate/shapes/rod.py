@@ -17,7 +17,7 @@ CODE = 0
 
 PARAMETERS = {
     "rod_stiffness": P(1.7e5, float, "Hertz prefactor Y of the rod contact law (median overlap <= 2% W at the centre of the default channel, docs/model.md)", minimum=0.0, exclusive_minimum=True, ours=True),
-    "rod_contact_point": P("load_centroid", str, "where a rod contact force acts along near-parallel sides: centroid of the overlap depth, or the closest points (midpoint only if exactly parallel)", choices=("load_centroid", "closest"), ours=True),
+    "rod_contact_point": P("closest", str, "where a rod contact force acts along near-parallel sides: the closest points of the inner frames (the paper's rule; midpoint only if exactly parallel), or the centroid of the overlap depth (cheaper explicitly, changes the ordered rods' stresses: docs/model.md)", choices=("closest", "load_centroid"), ours=True),
     "max_overlap": P(0.5, float, "stop if a rod contact's overlap 2R_c - |delta| exceeds this fraction of W", minimum=0.0, exclusive_minimum=True),
 }
 
