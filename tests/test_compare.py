@@ -34,4 +34,5 @@ def test_difference_is_judged_by_the_seed_standard_error(tmp_path):
     row = next(line for line in shifted.splitlines() if line.startswith("| channel Q_yy"))
     assert "**no** (" in row and "+0.2 |" in row  # 0.2 / sqrt(2 * 0.02^2 / 3) = 12 se
     one = compare(str(tmp_path / "a"), str(tmp_path / "one"))
-    assert "one seed: undecided" in one
+    assert "(spread of A only)" in one and "**no**" in one  # 0.6 against 0.50 ± 0.02
+    assert "one seed each: undecided" in compare(str(tmp_path / "one"), str(tmp_path / "one"))

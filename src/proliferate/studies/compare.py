@@ -7,7 +7,9 @@ observable, each difference set against the spread between seeds.
 twice with one setting changed).  The per-run statistics are aggregated here with the
 current code.  For every observable and ``a_d``: the seed mean and standard deviation of
 each grid, the difference, and whether it is within twice its standard error
-``sqrt(s_A^2/n_A + s_B^2/n_B)`` (with one seed per grid: not decidable).
+``sqrt(s_A^2/n_A + s_B^2/n_B)``.  Where one grid has a single seed, the other grid's
+spread stands for both (``s sqrt(1/n_A + 1/n_B)``, marked): a single run is judged
+against the spread the other rule shows.  With one seed in each: not decidable.
 """
 
 import argparse
@@ -76,12 +78,18 @@ def compare(root_a, root_b, labels=("A", "B"), shape="rod"):
 
     def row(name, a_d, ma, sa, na, mb, sb, nb):
         diff = mb - ma
+        se, mark = math.nan, ""
         if na >= 2 and nb >= 2 and np.isfinite(sa) and np.isfinite(sb):
             se = math.sqrt(sa * sa / na + sb * sb / nb)
-            verdict = "yes" if abs(diff) <= 2 * se else f"**no** ({abs(diff) / se:.1f} se)"
-            decided["yes" if abs(diff) <= 2 * se else "no"] += 1
+        elif max(na, nb) >= 2 and min(na, nb) >= 1:
+            s = sa if na >= 2 else sb
+            se, mark = s * math.sqrt(1.0 / na + 1.0 / nb), f" (spread of {la if na >= 2 else lb} only)"
+        if np.isfinite(se) and se > 0:
+            ok = abs(diff) <= 2 * se
+            verdict = ("yes" if ok else f"**no** ({abs(diff) / se:.1f} se)") + mark
+            decided["yes" if ok else "no"] += 1
         else:
-            verdict = "one seed: undecided"
+            verdict = "one seed each: undecided"
         lines.append(f"| {name} | {a_d:g} | {ma:.4g} ± {sa:.2g} (n={na}) | {mb:.4g} ± {sb:.2g} (n={nb}) | {diff:+.3g} | {verdict} |")
 
     pa, pb = _per_seed(agg_a, shape), _per_seed(agg_b, shape)
