@@ -229,7 +229,8 @@ def test_hard_walls_push_back(shape):
 def _relaxed_positions(integrator, dt, shape, t_end):
     cfg, model, grid = model_for(dict(shape=shape, aspect=3.0, geometry="disk", disk_radius=20.0,
                                   growth_rate_min=1e-9, growth_rate_max=2e-9, integrator=integrator,
-                                  step_control="fixed", dt_fixed=dt, rod_stiffness=2e4, ellipse_stiffness=200.0))
+                                  step_control="fixed", dt_fixed=dt, rod_stiffness=2e4, ellipse_stiffness=200.0,
+                                  rod_contact_point="load_centroid"))
     W = model.width
     st = state([0.0, 0.3, -0.8], [0.0, 0.7 * W, 0.4], [0.0, 0.2, 1.2], [0.5, 0.3, 0.7])
     status, t, counters, _ = advance(st, t_end, model, grid)
@@ -240,7 +241,10 @@ def _relaxed_positions(integrator, dt, shape, t_end):
 # The chord law (F ~ sqrt(depth)) lets a contact open in finite time, a kink in the
 # trajectory that costs every integrator its order; rods (F ~ depth^1.5) relax
 # smoothly, but contacts that open or close within the window still blur the order.
-# So the window is short enough for every contact to stay as it is (checked).
+# So the window is short enough for every contact to stay as it is (checked).  The rods'
+# default closest-point rule makes the torque jump where a pair passes through parallel
+# (docs/model.md), another kink (measured: Heun's error ratio 1.2 instead of 4); the order
+# is the integrator's property, so it is measured on the smooth load-centroid rule.
 @pytest.mark.parametrize("shape,t_end,dts", [("rod", 4e-4, (2e-5, 1e-5)), ("ellipse", 4e-4, (2e-5, 1e-5))])
 def test_euler_is_first_and_heun_second_order(shape, t_end, dts):
     ref, _ = _relaxed_positions("heun", dts[1] / 100, shape, t_end)

@@ -40,7 +40,11 @@ def _state(x, y, th, g, gamma=1.0):
     return st
 
 
-BASE = dict(aspect=2.0, geometry="disk", disk_radius=20.0, seed=0, growth_rate_min=1.0, growth_rate_max=1.0)
+# Rods with the smooth load-centroid rule unless a test says otherwise: with the default
+# closest-point rule Newton does not converge on the 8- and 10-rod clusters below at
+# dt = 2e-5 (the torque jumps through parallel; docs/speed_accuracy.md, section 6).
+BASE = dict(aspect=2.0, geometry="disk", disk_radius=20.0, seed=0, growth_rate_min=1.0, growth_rate_max=1.0,
+            rod_contact_point="load_centroid")
 
 
 @pytest.mark.parametrize("shape", ["rod", "ellipse"])
