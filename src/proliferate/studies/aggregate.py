@@ -225,8 +225,6 @@ def aggregate_overlap(paths):
     """Overlap statistics of every run over (geometry, shape, a_d, seed)
     (``studies.overlap``); ``flagged`` lists the runs outside the criterion."""
     ds = with_seed_spread(aggregate_runs(paths, by_geometry=True), ["overlap_median", "overlap_p95", "overlap_max"])
-    bad = ds["overlap_ok"].where(np.isfinite(ds["overlap_ok"])) == 0
-    names = [f"{g}/{s}/a_d={a:g}/seed={k}" for g, s, a, k in
-             bad.where(bad, drop=True).stack(run=bad.dims).dropna("run").run.values] if bool(bad.any()) else []
-    ds.attrs["flagged"] = "; ".join(names)
+    bad = (ds["overlap_ok"] == 0).stack(run=ds["overlap_ok"].dims)  # NaN (no run) is not 0
+    ds.attrs["flagged"] = "; ".join(f"{g}/{s}/a_d={a:g}/seed={k}" for g, s, a, k in bad.run.values[bad.values])
     return ds

@@ -65,7 +65,7 @@ def _local_velocity(agg, shape):
     if "local_velocity" not in agg:
         return {}
     lv = agg["local_velocity"].sel(shape=shape, subset="top1")
-    n = lv.sizes.get("seed", 1) if "seed" in agg["local_velocity"].dims else 1
+    n = agg["local_velocity"].sizes.get("seed", 1)
     return {"local velocity ratio, top 1% (seeds pooled)": (lv["velocity_ratio"], lv["velocity_ratio_seed_std"], n)}
 
 
