@@ -8,6 +8,7 @@ import numpy as np
 from .._numba import jit
 from ..contacts.ellipse import CROSSING
 from ..contacts.forces import ellipse_pair_force
+from ..contacts.potentials import ellipse_overlap_area, ellipse_wall_energy
 from ..param import Param as P
 from .common import PAIR_CONTACT, PAIR_CROSSING4, PAIR_DEEP, PAIR_NONE, Shape
 
@@ -53,6 +54,17 @@ def pair(x1, y1, c1, s1, a1, b1, x2, y2, c2, s2, a2, b2, rc, stiffness, centroid
     elif ek != 0:
         kind = PAIR_DEEP
     return fx, fy, t1, t2, cx, cy, h, kind
+
+
+@jit()
+def pair_energy(x1, y1, c1, s1, a1, b1, x2, y2, c2, s2, a2, b2, rc, stiffness, roots, entering):
+    """``k_e`` times the overlap area (its gradient is ``pair``)."""
+    return stiffness * ellipse_overlap_area(x1, y1, c1, s1, a1, b1, x2, y2, c2, s2, a2, b2, roots, entering)
+
+
+@jit()
+def wall_energy(side, xi, yi, ci, si, a, b, rc, stiffness, wall_x):
+    return ellipse_wall_energy(side, xi, yi, ci, si, a, b, stiffness, wall_x)
 
 
 @jit()

@@ -29,3 +29,19 @@ def wall_side(shape, side, xi, yi, ci, si, hx, hy, rc, stiffness, wall_x):
     if shape == rod.CODE:
         return rod.wall_side(side, xi, yi, ci, si, hx, hy, rc, stiffness, wall_x)
     return ellipse.wall_side(side, xi, yi, ci, si, hx, hy, rc, stiffness, wall_x)
+
+
+@jit(inline="always")
+def pair_energy(shape, x1, y1, c1, s1, hx1, hy1, x2, y2, c2, s2, hx2, hy2, rc, stiffness, roots, entering):
+    """Contact potential of one pair (``contacts.potentials``)."""
+    if shape == rod.CODE:
+        return rod.pair_energy(x1, y1, c1, s1, hx1, hy1, x2, y2, c2, s2, hx2, hy2, rc, stiffness, roots, entering)
+    return ellipse.pair_energy(x1, y1, c1, s1, hx1, hy1, x2, y2, c2, s2, hx2, hy2, rc, stiffness, roots, entering)
+
+
+@jit(inline="always")
+def wall_energy(shape, side, xi, yi, ci, si, hx, hy, rc, stiffness, wall_x):
+    """Contact potential against one flat wall."""
+    if shape == rod.CODE:
+        return rod.wall_energy(side, xi, yi, ci, si, hx, hy, rc, stiffness, wall_x)
+    return ellipse.wall_energy(side, xi, yi, ci, si, hx, hy, rc, stiffness, wall_x)

@@ -10,6 +10,7 @@ import numpy as np
 
 from .._numba import jit
 from ..contacts.forces import rod_pair_force
+from ..contacts.potentials import rod_pair_energy, rod_wall_energy
 from ..param import Param as P
 from .common import PAIR_CONTACT, PAIR_DEEP, PAIR_NONE, Shape
 
@@ -68,6 +69,17 @@ def pair(x1, y1, c1, s1, hx1, hy1, x2, y2, c2, s2, hx2, hy2, rc, stiffness, cent
     if h > 0.0:
         kind = PAIR_DEEP if h > 2.0 * rc else PAIR_CONTACT
     return fx, fy, t1, t2, cx, cy, h, kind
+
+
+@jit()
+def pair_energy(x1, y1, c1, s1, hx1, hy1, x2, y2, c2, s2, hx2, hy2, rc, stiffness, roots, entering):
+    """Hertz potential of the pair (its gradient is ``pair`` with the closest rule)."""
+    return rod_pair_energy(x1, y1, c1, s1, hx1, hy1, rc, x2, y2, c2, s2, hx2, hy2, rc, stiffness)
+
+
+@jit()
+def wall_energy(side, xi, yi, ci, si, hx, hy, rc, stiffness, wall_x):
+    return rod_wall_energy(side, xi, yi, ci, si, hx, hy, rc, stiffness, wall_x)
 
 
 @jit()
