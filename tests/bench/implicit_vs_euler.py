@@ -41,9 +41,12 @@ def measure(cfg, st, duration):
     return out
 
 
+SCENES = (("rod", 4.0), ("ellipse", 2.0))
+
+
 def main(path, duration=0.05):
     rows = []
-    for shape, a_d in (("rod", 4.0), ("ellipse", 2.0)):
+    for shape, a_d in SCENES:
         base, st = grown(shape, a_d)
         for extra in ({}, dict(integrator="implicit", step_error=1e-2), dict(integrator="implicit", step_error=3e-2)):
             r = {"shape": shape, "a_d": a_d, "t_start": 7.0, "duration": duration, **measure(dict(base, **extra), st, duration)}

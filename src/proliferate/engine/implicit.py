@@ -33,7 +33,8 @@ step and halves it; below ``dt_min`` the run stops with the documented error.
 import numpy as np
 from .._numba import jit
 from . import dynamics as D
-from .jacobian import block_solve, csr_matvec, force_jacobian, system_matrix
+from .energy import contact_energy, kinetic_term
+from .jacobian import block_solve, csr_matvec, force_jacobian, hessian_matrix, potential_hessian, system_matrix
 from .model import C_STEPS, new_work
 
 
@@ -108,6 +109,33 @@ def _gmres(matvec, b, rtol, restart, max_restarts):
     return x, rel
 
 
+def _truncated_pcg(matvec, precond, g, rtol, max_iter):
+    """Preconditioned CG for ``H d = -g`` from d = 0, stopped at the first direction of
+    non-positive curvature (Steihaug): every iterate is then a descent direction of a
+    function with gradient g.  Serial dot products (the same for any thread count)."""
+    d = np.zeros(g.shape[0])
+    r = -g
+    z = precond(r)
+    p = z.copy()
+    rz = _dot(r, z)
+    rz0 = rz
+    for k in range(max_iter):
+        if not (rz > rtol * rtol * rz0):
+            break
+        Hp = matvec(p)
+        kappa = _dot(p, Hp)
+        if not (kappa > 0.0):
+            return (p if k == 0 else d), True
+        alpha = rz / kappa
+        d = d + alpha * p
+        r = r - alpha * Hp
+        z = precond(r)
+        rz_new = _dot(r, z)
+        p = z + (rz_new / rz) * p
+        rz = rz_new
+    return d, False
+
+
 class ImplicitStepper:
     """Backward-Euler steps of one engine's model (see the module docstring)."""
 
@@ -119,10 +147,14 @@ class ImplicitStepper:
         self.step_error = float(cfg["step_error"])
         self.tol = float(cfg["implicit_tol"])
         self.max_newton = int(cfg["implicit_max_newton"])
+        # the incremental potential is a merit function only for conservative laws
+        self.conservative = not self.model.centroid
         self.force_evaluations = 0
+        self.energy_evaluations = 0
         self.jacobians = 0
         self.rejected = 0
         self.failure = ""
+        self.trace = []  # incremental potential of each Newton iterate of the last solve
 
     # -- velocities of a trial state ---------------------------------------------
     def _poses(self, n, q):
@@ -153,6 +185,29 @@ class ImplicitStepper:
         mob = np.concatenate([w.mut[:n], w.mut[:n], w.mur[:n]])
         return system_matrix(n, rows, cols, vals, mob, dt)
 
+    def _hessians(self, n, q, g1, dt, w):
+        """The contact potential's Hessian at q: COO (rows, cols, values, values
+        projected pair by pair onto the PSD cone) and the mobilities (3n,)."""
+        m = self.model
+        x, y, th = self._poses(n, q)
+        D.particle_bodies(n, m, g1, th, w)
+        self.jacobians += 1
+        return potential_hessian(n, m, self.grid, x, y, th, w), np.concatenate([w.mut[:n], w.mut[:n], w.mur[:n]])
+
+    @staticmethod
+    def _newton_direction(n, rows, cols, vals, mob, dt, grad):
+        """Truncated-PCG solution of ``H d = -grad``; returns (d, hit negative curvature)."""
+        indptr, indices, data, inv = hessian_matrix(n, rows, cols, vals, mob, dt)
+        return _truncated_pcg(lambda z: csr_matvec(indptr, indices, data, z), lambda z: block_solve(inv, z),
+                              grad, rtol=1e-2, max_iter=100)
+
+    def _incremental_potential(self, n, q, qn, g1, dt, w):
+        m = self.model
+        x, y, th = self._poses(n, q)
+        D.particle_bodies(n, m, g1, th, w)
+        self.energy_evaluations += 1
+        return kinetic_term(n, q, qn, w.mut, w.mur, dt) + contact_energy(n, m, self.grid, x, y, w)
+
     def _linear_solve(self, J, b):
         """J x = b by GMRES, right-preconditioned by the diagonal blocks of J."""
         indptr, indices, data, inv = J
@@ -161,7 +216,93 @@ class ImplicitStepper:
         return block_solve(inv, x)
 
     def _solve(self, n, qn, g1, dt, scale, w, v_guess):
-        """Positions at t + dt; returns (q, v(q), converged).
+        """Positions at t + dt; returns (q, v(q), converged): by minimising the
+        incremental potential where the contact law is conservative, else by Newton
+        on the residual."""
+        if self.conservative:
+            return self._solve_energy(n, qn, g1, dt, scale, w, v_guess)
+        return self._solve_residual(n, qn, g1, dt, scale, w, v_guess)
+
+    def _solve_energy(self, n, qn, g1, dt, scale, w, v_guess):
+        """Newton's method on the incremental potential E (IPC-style): the direction
+        from truncated PCG on E's Hessian (always a descent direction), a backtracking
+        line search on E itself (Armijo), from the explicit predictor or q^n, whichever
+        has the lower E.  Converged when the largest scaled residual is at most
+        ``implicit_tol``.  E decreases at every iterate; where its decrease drowns in
+        the rounding of E (near convergence) a step is accepted if it lowers the
+        residual instead.
+        """
+        scratch = np.zeros(8, dtype=np.int64)
+
+        def residual(q):
+            v, _ = self._velocity(n, q, g1, w, scratch)
+            R = q - qn - dt * v
+            sR = scale * R
+            return v, R, _max_abs(sR), _dot(sR, sR)
+
+        def potential(q):
+            return self._incremental_potential(n, q, qn, g1, dt, w)
+
+        q = qn + dt * v_guess
+        E = potential(q)
+        E_n = potential(qn)
+        if not (E <= E_n):
+            q, E = qn.copy(), E_n
+        v, R, r_max, r_sq = residual(q)
+        self.trace = [E]
+        mob = None
+        for _ in range(self.max_newton):
+            if r_max <= self.tol:
+                return q, v, True
+            if r_max != r_max:
+                return q, v, False
+            (rows, cols, h_true, h_proj), mob = self._hessians(n, q, g1, dt, w)
+            grad = R / (dt * mob)
+            # the true Hessian first (Newton converges fast near the solution); where it
+            # is indefinite or its full step does not lower E enough, the projected one
+            # with a backtracking line search
+            qt = None
+            d, negative = self._newton_direction(n, rows, cols, h_true, mob, dt, grad)
+            slope = _dot(grad, d)
+            if not negative and slope < 0.0:
+                Et = potential(q + d)
+                if Et <= E + 1e-4 * slope:
+                    qt = q + d
+            if qt is None:
+                d, _neg = self._newton_direction(n, rows, cols, h_proj, mob, dt, grad)
+                slope = _dot(grad, d)
+                if not (slope < 0.0):  # rounding only: preconditioned steepest descent
+                    d = -grad * dt * mob
+                    slope = _dot(grad, d)
+                qt = self._line_search(q, d, E, slope, r_sq, potential, residual)
+                if qt is None:
+                    return q, v, False
+                Et = potential(qt)
+            vt, Rt, rt_max, rt_sq = residual(qt)
+            q, E, v, R, r_max, r_sq = qt, Et, vt, Rt, rt_max, rt_sq
+            self.trace.append(E)
+        return q, v, r_max <= self.tol
+
+    @staticmethod
+    def _line_search(q, d, E, slope, r_sq, potential, residual):
+        """Backtracking (Armijo) on the incremental potential along d; where E's change
+        is within its rounding, a step that lowers the residual is taken instead.
+        Returns the new point, or None below a step of 1/1024."""
+        rounding = 1e-12 * abs(E)
+        alpha = 1.0
+        while alpha >= 1.0 / 1024:
+            qt = q + alpha * d
+            Et = potential(qt)
+            if Et <= E + 1e-4 * alpha * slope:
+                return qt
+            if abs(Et - E) <= rounding and residual(qt)[3] < r_sq:
+                return qt
+            alpha *= 0.5
+        return None
+
+    def _solve_residual(self, n, qn, g1, dt, scale, w, v_guess):
+        """Positions at t + dt for a non-conservative law (rods' load_centroid rule);
+        returns (q, v(q), converged).
 
         Newton with the sparse Jacobian at every iterate, from the explicit predictor
         ``q^n + dt v_guess`` (or q^n, whichever has the smaller residual); a

@@ -206,6 +206,33 @@ def system_matrix(n, rows, cols, vals, mob, dt):
 
 
 @jit()
+def _spd_block_inverses(n, blocks, mob, dt):
+    """Inverses of the 3x3 per-particle blocks, their eigenvalues raised to at least one
+    in units where the block's dissipation term is the identity (SPD even where the
+    unprojected Hessian is indefinite)."""
+    inv = np.empty((n, 3, 3))
+    sq = np.empty(3)
+    scaled = np.empty((3, 3))
+    for i in range(n):
+        for a in range(3):
+            sq[a] = np.sqrt(dt * mob[a * n + i])
+        for a in range(3):
+            for b in range(3):
+                scaled[a, b] = sq[a] * blocks[i, a, b] * sq[b]
+        lam, vec = np.linalg.eigh(scaled)
+        for e in range(3):
+            if not (lam[e] >= 1.0):
+                lam[e] = 1.0
+        for a in range(3):
+            for b in range(3):
+                s = 0.0
+                for e in range(3):
+                    s += vec[a, e] * vec[b, e] / lam[e]
+                inv[i, a, b] = sq[a] * s * sq[b]
+    return inv
+
+
+@jit()
 def csr_matvec(indptr, indices, data, x):
     out = np.zeros(x.shape[0])
     for r in range(x.shape[0]):
@@ -228,3 +255,192 @@ def block_solve(inv, x):
                 s += inv[i, a, b] * x[b * n + i]
             out[a * n + i] = s
     return out
+
+
+@jit(inline="always")
+def _psd_part(Hs, sc, lam, vec, out_true, out_proj):
+    """Write the symmetric matrix ``Hs`` (in scaled coordinates, ``sc`` the scales)
+    and its positive semidefinite part back in physical coordinates."""
+    k = Hs.shape[0]
+    for a in range(k):
+        for b in range(k):
+            out_true[a, b] = Hs[a, b] / (sc[a] * sc[b])
+    lam[:], vec[:, :] = np.linalg.eigh(Hs)
+    for a in range(k):
+        for b in range(a, k):
+            v = 0.0
+            for e in range(k):
+                if lam[e] > 0.0:
+                    v += lam[e] * vec[a, e] * vec[b, e]
+            v /= sc[a] * sc[b]
+            out_proj[a, b] = v
+            out_proj[b, a] = v
+
+
+@jit(parallel=True)
+def _pair_hessians(n, first, pj, blocks, kind, rb):
+    """Per touching pair, the 6x6 Hessian of its potential, ``-d(F_i, F_j)/d(q_i, q_j)``
+    symmetrised (the laws are conservative: the asymmetry is difference error), and its
+    projection onto the positive semidefinite cone (negative eigenvalues set to zero,
+    as Incremental Potential Contact does: a repulsive contact is concave across its
+    normal).  The projection is done with rotations scaled by the bounding radii, so
+    that all six coordinates are lengths."""
+    npairs = first[n]
+    out_true = np.zeros((npairs, 6, 6))
+    out_proj = np.zeros((npairs, 6, 6))
+    nchunks = min(n, 256)
+    for ch in prange(nchunks):
+        Hs = np.empty((6, 6))
+        sc = np.empty(6)
+        lam = np.empty(6)
+        vec = np.empty((6, 6))
+        lo = ch * n // nchunks
+        hi = (ch + 1) * n // nchunks
+        for i in range(lo, hi):
+            for q in range(first[i], first[i + 1]):
+                if kind[q] == PAIR_NONE:
+                    continue
+                j = pj[q]
+                for a in range(6):
+                    sc[a] = 1.0
+                sc[2] = 1.0 / rb[i]
+                sc[5] = 1.0 / rb[j]
+                # column (side, dof) -> local side*3 + dof; rows F_i = (fx, fy, tau_i),
+                # F_j = (-fx, -fy, tau_j)
+                for side in range(2):
+                    for dof in range(3):
+                        col = side * 3 + dof
+                        d = blocks[q, side, dof]
+                        Hs[0, col] = -d[0]
+                        Hs[1, col] = -d[1]
+                        Hs[2, col] = -d[2]
+                        Hs[3, col] = d[0]
+                        Hs[4, col] = d[1]
+                        Hs[5, col] = -d[3]
+                for a in range(6):
+                    for b in range(a, 6):
+                        v = 0.5 * (Hs[a, b] + Hs[b, a]) * sc[a] * sc[b]
+                        Hs[a, b] = v
+                        Hs[b, a] = v
+                _psd_part(Hs, sc, lam, vec, out_true[q], out_proj[q])
+    return out_true, out_proj
+
+
+@jit()
+def _wall_hessians(n, wall_blocks, has_wall, rb):
+    """The same for each particle's wall contact (3x3)."""
+    out_true = np.zeros((n, 3, 3))
+    out_proj = np.zeros((n, 3, 3))
+    Hs = np.empty((3, 3))
+    sc = np.empty(3)
+    lam = np.empty(3)
+    vec = np.empty((3, 3))
+    for i in range(n):
+        if not has_wall[i]:
+            continue
+        sc[0] = 1.0
+        sc[1] = 1.0
+        sc[2] = 1.0 / rb[i]
+        for a in range(3):
+            for b in range(3):
+                Hs[a, b] = -0.5 * (wall_blocks[i, b, a] + wall_blocks[i, a, b]) * sc[a] * sc[b]
+        _psd_part(Hs, sc, lam, vec, out_true[i], out_proj[i])
+    return out_true, out_proj
+
+
+@jit()
+def _assemble_hessian(n, first, pj, h_true, h_proj, kind, w_true, w_proj, has_wall):
+    """COO (rows, cols, true values, projected values) of the contact potential's Hessian."""
+    npairs = first[n]
+    count = 0
+    for q in range(npairs):
+        if kind[q] != PAIR_NONE:
+            count += 36
+    for i in range(n):
+        if has_wall[i]:
+            count += 9
+    rows = np.empty(count, dtype=np.int64)
+    cols = np.empty(count, dtype=np.int64)
+    vt = np.empty(count)
+    vp = np.empty(count)
+    m = 0
+    for i in range(n):
+        for q in range(first[i], first[i + 1]):
+            if kind[q] == PAIR_NONE:
+                continue
+            j = pj[q]
+            for a in range(6):
+                ra = (a % 3) * n + (i if a < 3 else j)
+                for b in range(6):
+                    rows[m] = ra
+                    cols[m] = (b % 3) * n + (i if b < 3 else j)
+                    vt[m] = h_true[q, a, b]
+                    vp[m] = h_proj[q, a, b]
+                    m += 1
+    for i in range(n):
+        if not has_wall[i]:
+            continue
+        for a in range(3):
+            for b in range(3):
+                rows[m] = a * n + i
+                cols[m] = b * n + i
+                vt[m] = w_true[i, a, b]
+                vp[m] = w_proj[i, a, b]
+                m += 1
+    return rows, cols, vt, vp
+
+
+@jit(calls_parallel=True)
+def potential_hessian(n, m, grid, x, y, th, w):
+    """COO triplets of the contact potential's Hessian: (rows, cols, values, values
+    projected pair by pair onto the positive semidefinite cone); ``w`` must hold the
+    state's bodies."""
+    x0, y0, cell, nx, ny = grid.x0, grid.y0, grid.cell, grid.nx, grid.ny
+    if grid.grows and n > 0:
+        x0, y0, cell, nx, ny = grid_around(n, x, y, grid.cell)
+    first, pj, pdx = candidate_pairs(n, x, y, w.rb, x0, y0, cell, nx, ny, grid.period)
+    h_pos = 1e-7 * m.width
+    h_ang = 1e-7
+    blocks, kind = _pair_blocks(n, m.shape, m.rc, m.stiffness, m.centroid, x, y, th, w.c, w.s, w.hx, w.hy,
+                                first, pj, pdx, h_pos, h_ang)
+    h_true, h_proj = _pair_hessians(n, first, pj, blocks, kind, w.rb)
+    wall_blocks, has_wall = _wall_blocks(n, m, x, y, th, w.hx, w.hy, h_pos, h_ang)
+    w_true, w_proj = _wall_hessians(n, wall_blocks, has_wall, w.rb)
+    return _assemble_hessian(n, first, pj, h_true, h_proj, kind, w_true, w_proj, has_wall)
+
+
+@jit()
+def hessian_matrix(n, rows, cols, vals, mob, dt):
+    """CSR of the incremental potential's Hessian ``H = diag(1/(dt mob)) + H_U`` (H_U
+    symmetric COO triplets from ``potential_hessian``) and its SPD block-Jacobi
+    preconditioner (``_spd_block_inverses``)."""
+    size = 3 * n
+    nk = vals.shape[0]
+    nnz = nk + size
+    counts = np.zeros(size + 1, dtype=np.int64)
+    for k in range(nk):
+        counts[rows[k] + 1] += 1
+    for r in range(size):
+        counts[r + 1] += 1
+    for r in range(size):
+        counts[r + 1] += counts[r]
+    indptr = counts.copy()
+    fill = counts[:-1].copy()
+    indices = np.empty(nnz, dtype=np.int64)
+    data = np.empty(nnz)
+    blocks = np.zeros((n, 3, 3))
+    for r in range(size):
+        d = 1.0 / (dt * mob[r])
+        indices[fill[r]] = r
+        data[fill[r]] = d
+        fill[r] += 1
+        blocks[r % n, r // n, r // n] += d
+    for k in range(nk):
+        r = rows[k]
+        c = cols[k]
+        indices[fill[r]] = c
+        data[fill[r]] = vals[k]
+        fill[r] += 1
+        if c % n == r % n:
+            blocks[r % n, r // n, c // n] += vals[k]
+    return indptr, indices, data, _spd_block_inverses(n, blocks, mob, dt)
