@@ -33,14 +33,15 @@ _GENERAL = {
     "stiffness_scaling": P("fixed", str, "fixed: the shape's stiffness key as given; central_pressure: that key times the scene's mean-field central pressure over the default channel's, so overlaps stay as small on every domain size (proliferate.stiffness)", choices=("fixed", "central_pressure"), ours=True),
     "friction": P(1.0, float, "substrate friction per unit area zeta (mu_t = 1/(zeta A), mu_r = 1/(zeta J))", minimum=0.0, exclusive_minimum=True, ours=True),
     # time stepping
-    "integrator": P("euler", str, "explicit Euler, Heun (second order, two force evaluations per step), or implicit (backward Euler solved by Newton-GMRES, step set by step_error)", choices=("euler", "heun", "implicit"), ours=True),
+    "integrator": P("euler", str, "explicit Euler, Heun (second order, two force evaluations per step), implicit (backward Euler solved by Newton, step set by step_error), or rkc (Runge-Kutta-Chebyshev: explicit, stable far beyond Euler's step, step set by step_error)", choices=("euler", "heun", "implicit", "rkc"), ours=True),
     "step_control": P("adaptive", str, "adaptive: dt = clamp(dx_max / v_max, dt_min, dt_max); fixed: dt = dt_fixed", choices=("adaptive", "fixed"), ours=True),
     "dx_max": P(0.005, float, "adaptive step: largest displacement of any outline point per step (a length, not a multiple of W)", "1", minimum=0.0, exclusive_minimum=True, ours=True),
     "dt_min": P(1e-7, float, "adaptive step: smallest allowed step; needing a smaller one stops the run", "1/<gamma>", minimum=0.0, exclusive_minimum=True, ours=True),
     "dt_max": P(5e-3, float, "adaptive step: largest step", "1/<gamma>", minimum=0.0, exclusive_minimum=True, ours=True),
     "dt_fixed": P(1e-4, float, "fixed step size", "1/<gamma>", minimum=0.0, exclusive_minimum=True, ours=True),
-    "step_error": P(1e-3, float, "implicit: largest local error estimate dt/2 |v(t+dt) - v(t)| of any outline point per step (a length)", "1", minimum=0.0, exclusive_minimum=True, ours=True),
+    "step_error": P(1e-3, float, "implicit and rkc: largest local error estimate dt/2 |v(t+dt) - v(t)| of any outline point per step (a length)", "1", minimum=0.0, exclusive_minimum=True, ours=True),
     "implicit_tol": P(1e-5, float, "implicit: Newton converged when every outline point's residual displacement is below this length (a force residual below implicit_tol / (dt mu_t))", "1", minimum=0.0, exclusive_minimum=True, ours=True),
+    "rkc_max_stages": P(100, int, "rkc: most stages (force evaluations) per step; a step that needs more for stability is shortened", minimum=1, ours=True),
     "implicit_max_newton": P(12, int, "implicit: Newton iterations before the step is rejected and halved", minimum=1, ours=True),
     # safety
     "max_particles": P(300_000, int, "stop if the particle count exceeds this", minimum=1),

@@ -27,17 +27,17 @@ def measure(cfg, st, duration):
     warm = st.copy()
     eng.advance(warm, warm.t + 1e-3)  # compile outside the timing
     eng.counters[:] = 0
-    if eng.implicit is not None:
-        eng.implicit.force_evaluations = eng.implicit.jacobians = eng.implicit.rejected = 0
+    if eng.stepper is not None:
+        eng.stepper.force_evaluations = eng.stepper.jacobians = eng.stepper.rejected = 0
     s = st.copy()
     t0 = time.perf_counter()
     status, *_ = eng.advance(s, st.t + duration)
     sec = time.perf_counter() - t0
     out = {"integrator": cfg.get("integrator", "euler"), "status": int(status), "seconds": sec,
            "seconds_per_unit_time": sec / duration, "steps": eng.steps, "n_particles": int(s.n)}
-    if eng.implicit is not None:
-        out.update(step_error=cfg["step_error"], force_evaluations=eng.implicit.force_evaluations,
-                   jacobians=eng.implicit.jacobians, rejected=eng.implicit.rejected)
+    if eng.stepper is not None:
+        out.update(step_error=cfg["step_error"], force_evaluations=eng.stepper.force_evaluations,
+                   jacobians=eng.stepper.jacobians, rejected=eng.stepper.rejected)
     return out
 
 

@@ -14,8 +14,9 @@ from ..config import validate
 from ..shapes import particle_length
 from ..shapes import shape as shape_of
 from . import dynamics as D
+from .chebyshev import ChebyshevStepper
 from .implicit import ImplicitStepper
-from .model import C_STEPS, IMPLICIT, N_COUNTERS, Particles, build
+from .model import C_STEPS, IMPLICIT, N_COUNTERS, RKC, Particles, build
 from .rng import growth_rate
 
 
@@ -111,7 +112,10 @@ class Engine:
         self.shape = shape_of(self.cfg["shape"])
         self.model, self.grid = build(self.cfg)
         self.counters = np.zeros(N_COUNTERS, dtype=np.int64)
-        self.implicit = ImplicitStepper(self) if self.model.integrator == IMPLICIT else None
+        # the integrators that step from Python (the explicit ones run inside dynamics.advance)
+        steppers = {IMPLICIT: ImplicitStepper, RKC: ChebyshevStepper}
+        kind = steppers.get(self.model.integrator)
+        self.stepper = kind(self) if kind is not None else None
 
     @property
     def width(self):
@@ -141,8 +145,8 @@ class Engine:
         work = 0.0
         while True:
             n_before, steps_before = st.n, self.counters[C_STEPS]
-            if self.implicit is not None:
-                status, n, next_id, t, i, j, val = self.implicit.advance(st, t_target, self.counters)
+            if self.stepper is not None:
+                status, n, next_id, t, i, j, val = self.stepper.advance(st, t_target, self.counters)
             else:
                 status, n, next_id, t, i, j, val = D.advance(
                     st.n, st.particles(), st.next_id, st.t, t_target, self.model, self.grid, self.counters,
@@ -166,11 +170,9 @@ class Engine:
             return (f"{self.shape.contact_measure} {val / self.model.width:.3g} W between particle id {pid(i)} and {other} {where} "
                     f"exceeds {key} = {self.cfg[key]}: the contacts are too soft for the pressure or the step "
                     f"too large; raise the stiffness ({self.shape.stiffness_key}) or lower dx_max / dt_max")
-        if status == D.ERR_STEP and self.implicit is not None:
+        if status == D.ERR_STEP and self.stepper is not None:
             limit = "" if self.cfg["step_control"] == "fixed" else f" down to dt = {val:.3g} < dt_min = {self.cfg['dt_min']}"
-            return (f"the implicit step {self.implicit.failure}{limit} {where}: the Newton solve fails or the error "
-                    "bound cannot be met; raise implicit_max_newton, step_error or implicit_tol, lower dt_min or "
-                    "dt_fixed, or use integrator: euler (docs/speed_accuracy.md, 'Implicit integrator')")
+            return (f"the {self.stepper.name} step {self.stepper.failure}{limit} {where}: {self.stepper.remedy}")
         if status == D.ERR_STEP:
             return (f"the adaptive step needs dt = {val:.3g} < dt_min = {self.cfg['dt_min']} {where} "
                     f"(fastest particle id {pid(i)}): the system is too stiff or blowing up; "

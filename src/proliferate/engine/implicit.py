@@ -35,7 +35,7 @@ from .._numba import jit
 from . import dynamics as D
 from .energy import contact_energy, kinetic_term
 from .jacobian import block_solve, csr_matvec, force_jacobian, hessian_matrix, potential_hessian, system_matrix
-from .model import C_STEPS, new_work
+from .stepper import PoseStepper
 
 
 @jit()
@@ -136,43 +136,25 @@ def _truncated_pcg(matvec, precond, g, rtol, max_iter):
     return d, False
 
 
-class ImplicitStepper:
+class ImplicitStepper(PoseStepper):
     """Backward-Euler steps of one engine's model (see the module docstring)."""
 
+    name = "implicit"
+    solve_failure = "did not converge"
+    remedy = ("the Newton solve fails or the error bound cannot be met; raise implicit_max_newton, step_error or "
+              "implicit_tol, lower dt_min or dt_fixed, or use integrator: euler (docs/speed_accuracy.md, "
+              "'Implicit integrator')")
+
     def __init__(self, engine):
-        self.engine = engine
-        self.model = engine.model
-        self.grid = engine.grid
+        super().__init__(engine)
         cfg = engine.cfg
-        self.step_error = float(cfg["step_error"])
         self.tol = float(cfg["implicit_tol"])
         self.max_newton = int(cfg["implicit_max_newton"])
         # the incremental potential is a merit function only for conservative laws
         self.conservative = not self.model.centroid
-        self.force_evaluations = 0
         self.energy_evaluations = 0
         self.jacobians = 0
-        self.rejected = 0
-        self.failure = ""
         self.trace = []  # incremental potential of each Newton iterate of the last solve
-
-    # -- velocities of a trial state ---------------------------------------------
-    def _poses(self, n, q):
-        """(x, y, theta) arrays of the unknowns, x wrapped into the period (the unknowns
-        themselves stay unwrapped, so that R = q - q^n is continuous)."""
-        x = q[:n].copy()
-        if self.model.period > 0.0:
-            D.wrap_all(n, x, self.model.period)
-        return x, np.ascontiguousarray(q[n:2 * n]), np.ascontiguousarray(q[2 * n:])
-
-    def _velocity(self, n, q, g, w, counters, count=False):
-        """Velocities (3n,) at positions q (x may leave the period: it is wrapped for
-        the cell lists only) and growth g; the speed bound and contact check too."""
-        m = self.model
-        x, y, th = self._poses(n, q)
-        vmax, imax, worst, wi, wj = D.velocities(n, m, self.grid, x, y, th, g, w, counters, count)
-        self.force_evaluations += 1
-        return np.concatenate([w.vx[:n], w.vy[:n], w.om[:n]]), (vmax, imax, worst, wi, wj)
 
     # -- one Newton solve ----------------------------------------------------------
     def _jacobian(self, n, q, g1, dt, w):
@@ -215,7 +197,7 @@ class ImplicitStepper:
                          rtol=1e-3, restart=40, max_restarts=3)
         return block_solve(inv, x)
 
-    def _solve(self, n, qn, g1, dt, scale, w, v_guess):
+    def _solve(self, n, qn, g0, g1, dt, scale, w, v_guess):
         """Positions at t + dt; returns (q, v(q), converged): by minimising the
         incremental potential where the contact law is conservative, else by Newton
         on the residual."""
@@ -339,92 +321,3 @@ class ImplicitStepper:
                     return q, v, False
             q, v, R, r_max, r_sq = qt, vt, Rt, rt_max, rt_sq
         return q, v, r_max <= self.tol
-
-    # -- stepping --------------------------------------------------------------------
-    def _adaptive_step(self, st, n, t, t_target, qn, g0, v0, scale, w):
-        """One accepted step under the error bound (shorter retries as needed); sets
-        ``st.dt_next``.  Returns (status, q, v(q), g, dt, landed on t_target)."""
-        m = self.model
-        dt = st.dt_next if st.dt_next > 0.0 else m.dt_max
-        while True:
-            dt = min(dt, m.dt_max)
-            last = t + dt >= t_target
-            dt_step = t_target - t if last else dt
-            g1 = g0 + dt_step * st.gamma[:n]
-            q, v1, ok = self._solve(n, qn, g1, dt_step, scale, w, v0)
-            if ok:
-                err = 0.5 * dt_step * _outline_speed(scale * (v1 - v0), n)
-                if err <= self.step_error:
-                    break
-                factor = max(0.2, 0.9 * np.sqrt(self.step_error / err))
-            else:
-                factor = 0.5
-            self.rejected += 1
-            dt = dt_step * factor
-            if dt < m.dt_min:
-                self.failure = "did not converge" if not ok else "needs a smaller step for its error bound"
-                return D.ERR_STEP, q, v1, g1, dt, last
-        # the next step from this one's error (a step shortened to land on t_target
-        # keeps the proposal it had)
-        grow = 2.0 if err == 0.0 else min(2.0, 0.9 * np.sqrt(self.step_error / err))
-        if not last or st.dt_next <= 0.0:
-            st.dt_next = max(dt_step * grow, m.dt_min)
-        return D.OK, q, v1, g1, dt_step, last
-
-    def advance(self, st, t_target, counters):
-        """Step ``st`` in place until ``t_target`` (reached exactly) or an error; returns
-        the status tuple of ``dynamics.advance``."""
-        m = self.model
-        p = st.particles()
-        cap = st.x.shape[0]
-        w = new_work(cap)
-        t = st.t
-        n = st.n
-        next_id = st.next_id
-        while t < t_target:
-            if 2 * n + 2 > cap:
-                st.n, st.next_id, st.t = n, next_id, t
-                return D.NEED_CAPACITY, n, next_id, t, -1, -1, 0.0
-            bad = D.first_nonfinite(n, p)
-            if bad >= 0:
-                return D.ERR_NONFINITE, n, next_id, t, bad, -1, np.nan
-            qn = np.concatenate([st.x[:n], st.y[:n], st.theta[:n]])
-            g0 = st.g[:n].copy()
-            v0, (vmax, imax, worst, wi, wj) = self._velocity(n, qn, g0, w, counters, count=True)
-            if vmax != vmax or vmax == np.inf:
-                return D.ERR_NONFINITE, n, next_id, t, imax, -1, vmax
-            if worst > m.max_measure:
-                return D.ERR_OVERLAP, n, next_id, t, wi, wj, worst
-            rb = w.rb[:n].copy()
-            scale = np.concatenate([np.ones(2 * n), rb])
-            if not m.adaptive:  # fixed step: no error control, a failed solve stops the run
-                last = t + m.dt_fixed >= t_target
-                dt_step = t_target - t if last else m.dt_fixed
-                g1 = g0 + dt_step * st.gamma[:n]
-                q, v1, ok = self._solve(n, qn, g1, dt_step, scale, w, v0)
-                if not ok:
-                    self.failure = f"did not converge at the fixed step dt_fixed = {m.dt_fixed:g}"
-                    return D.ERR_STEP, n, next_id, t, imax, -1, dt_step
-            else:
-                status, q, v1, g1, dt_step, last = self._adaptive_step(st, n, t, t_target, qn, g0, v0, scale, w)
-                if status != D.OK:
-                    return status, n, next_id, t, imax, -1, dt_step
-            st.x[:n] = q[:n]
-            st.y[:n] = q[n:2 * n]
-            st.theta[:n] = q[2 * n:]
-            st.g[:n] = g1
-            t = t_target if last else t + dt_step
-            counters[C_STEPS] += 1
-            D.wrap_all(n, st.x, m.period)
-            n = D.remove_outside(n, p, m, counters)
-            n, next_id = D.divide(n, next_id, p, m, counters)
-            D.wrap_all(n, st.x, m.period)
-            st.n, st.next_id, st.t = n, next_id, t
-            if n > m.max_n:
-                return D.ERR_COUNT, n, next_id, t, -1, -1, float(n)
-        return D.OK, n, next_id, t, -1, -1, 0.0
-
-
-def _outline_speed(dv, n):
-    """Largest |dv_x, dv_y| + |dv_theta| r_b over particles (dv already scaled)."""
-    return float(np.max(np.hypot(dv[:n], dv[n:2 * n]) + np.abs(dv[2 * n:]))) if n else 0.0

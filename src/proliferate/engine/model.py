@@ -15,8 +15,8 @@ from ..domains import domain
 from ..shapes import shape as shape_of
 from ..stiffness import effective_stiffness
 
-EULER, HEUN, IMPLICIT = 0, 1, 2
-INTEGRATORS = {"euler": EULER, "heun": HEUN, "implicit": IMPLICIT}
+EULER, HEUN, IMPLICIT, RKC = 0, 1, 2, 3
+INTEGRATORS = {"euler": EULER, "heun": HEUN, "implicit": IMPLICIT, "rkc": RKC}
 
 Model = namedtuple("Model", (
     "shape",         # Shape.code

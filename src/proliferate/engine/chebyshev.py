@@ -1,0 +1,161 @@
+"""Runge-Kutta-Chebyshev steps: explicit, but stable far beyond the Euler limit
+(issue 10).
+
+Why this method: the overdamped contact dynamics ``q' = v(q) = M F(q)`` is stiff with a
+real spectrum (for conservative laws ``M^{1/2} K M^{1/2}`` is symmetric), which is the
+case Chebyshev methods are made for.  An s-stage first-order damped RKC step (Verwer,
+Hundsdorfer and Sommeijer 1990; Sommeijer, Shampine and Verwer 1997) is stable on the
+real interval ``[-beta(s), 0]`` of ``dt * lambda`` with ``beta(s) ~ 1.9 s^2``, against 2
+for Euler: s force evaluations buy a step about s^2 Euler steps long, so a step set by
+accuracy costs ``~ sqrt(dt rho)`` evaluations.  It needs no Jacobian, no linear solve and
+no smoothness: the kink of the rods' closest-point law, the chord law's singular onset
+and contact changes inside a step are as harmless as for Euler.  (Backward Euler's
+Newton solve is defeated by exactly those, docs/speed_accuracy.md section 6.)
+
+Stages (``w0 = 1 + damping / s^2``, ``w1 = T_s(w0) / T_s'(w0)``, ``b_j = 1 / T_j(w0)``,
+``T_j`` the Chebyshev polynomials)::
+
+    Y_0 = q^n,  Y_1 = Y_0 + (w1 / w0) dt v(Y_0)
+    Y_j = 2 w0 (b_j / b_{j-1}) Y_{j-1} - (b_j / b_{j-2}) Y_{j-2} + 2 w1 (b_j / b_{j-1}) dt v(Y_{j-1})
+    q^{n+1} = Y_s
+
+each rate evaluated with the particle lengths at the stage's own time ``t + c_j dt``
+(``c_j = w1 T_j'(w0) / T_j(w0)``), then growth ``g += dt gamma``.  ``s`` is the smallest with
+``beta(s) >= 1.2 dt rho``, ``rho`` the spectral radius of ``dv/dq`` from a nonlinear
+power iteration (finite differences of v, warm-started from the last eigenvector),
+renewed every ``RHO_EVERY`` steps, after every rejected step and at every snapshot
+(so that resumed runs are byte-identical).  The step itself is set
+by accuracy (``stepper.PoseStepper``); ``rkc_max_stages`` caps s, and a step that
+would need more is shortened.
+"""
+
+import numpy as np
+
+from .stepper import PoseStepper
+
+DAMPING = 0.05     # the standard choice: |P(z)| <= 1 - damping/3 inside the interval
+SAFETY = 1.2       # beta(s) >= SAFETY * dt * rho
+RHO_EVERY = 25     # steps between spectral-radius estimates
+RHO_ITERATIONS = 12
+RHO_TOLERANCE = 0.05
+
+
+def stage_coefficients(s, damping=DAMPING):
+    """(w0, w1, b (s+1,), beta, c (s+1,)) of the s-stage first-order damped Chebyshev
+    method; ``c_j`` is the time (fraction of the step) at which stage j is consistent."""
+    w0 = 1.0 + damping / (s * s)
+    T = np.empty(s + 1)
+    dT = np.empty(s + 1)
+    T[0], T[1], dT[0], dT[1] = 1.0, w0, 0.0, 1.0
+    for j in range(2, s + 1):
+        T[j] = 2.0 * w0 * T[j - 1] - T[j - 2]
+        dT[j] = 2.0 * T[j - 1] + 2.0 * w0 * dT[j - 1] - dT[j - 2]
+    w1 = T[s] / dT[s]
+    return w0, w1, 1.0 / T, (1.0 + w0) / w1, w1 * dT / T
+
+
+def stability_bound(s, damping=DAMPING):
+    """beta(s): the method is stable for dt * lambda in [-beta(s), 0]."""
+    return stage_coefficients(s, damping)[3]
+
+
+def stages_for(dt_rho, max_stages, damping=DAMPING):
+    """Smallest s (>= 1) with beta(s) >= SAFETY * dt_rho, or max_stages."""
+    need = SAFETY * dt_rho
+    s = max(1, int(np.ceil(np.sqrt(need / 1.9))) - 1)
+    while s < max_stages and stability_bound(s, damping) < need:
+        s += 1
+    return min(s, max_stages)
+
+
+def chebyshev_step(q, v0, dt, s, velocity):
+    """One s-stage step from q (``v0`` the rate at q and the step's start);
+    ``velocity(y, c)`` is the rate of state y at the fraction c of the step.  For
+    ``velocity(y, c) = lambda y`` the result is ``P_s(dt lambda) q`` with
+    ``P_s(z) = T_s(w0 + w1 z) / T_s(w0)``."""
+    w0, w1, b, _beta, c = stage_coefficients(s)
+    prev = q
+    cur = q + (w1 / w0) * dt * v0
+    for j in range(2, s + 1):
+        rate = velocity(cur, c[j - 1])
+        nxt = (2.0 * w0 * b[j] / b[j - 1]) * cur - (b[j] / b[j - 2]) * prev + (2.0 * w1 * b[j] / b[j - 1]) * dt * rate
+        prev, cur = cur, nxt
+    return cur
+
+
+class ChebyshevStepper(PoseStepper):
+    """First-order damped Runge-Kutta-Chebyshev steps (see the module docstring)."""
+
+    name = "rkc"
+    solve_failure = "went unstable or needed more than rkc_max_stages stages"
+    remedy = ("raise rkc_max_stages or step_error, lower dt_min or dt_fixed, or use integrator: euler "
+              "(docs/speed_accuracy.md, 'Runge-Kutta-Chebyshev')")
+
+    def __init__(self, engine):
+        super().__init__(engine)
+        self.max_stages = int(engine.cfg["rkc_max_stages"])
+        self.rho = 0.0
+        self.rho_age = RHO_EVERY  # estimate at the first step
+        self.eigenvector = None
+        self.stage_count = 0
+        self.rho_evaluations = 0
+        self._rejected_seen = 0
+
+    def advance(self, st, t_target, counters):
+        """As ``PoseStepper.advance``; the spectral-radius estimate starts afresh at every
+        call (every snapshot interval), so that a run resumed from a checkpoint takes
+        exactly the steps of the uninterrupted one."""
+        self.eigenvector = None
+        self.rho_age = RHO_EVERY
+        return super().advance(st, t_target, counters)
+
+    # -- the spectral radius of dv/dq ----------------------------------------------
+    def spectral_radius(self, n, q, g, w, v0, scale):
+        """Largest |eigenvalue| of dv/dq at q by a nonlinear power iteration: each
+        iterate ``z -> (v(q + eps z/|z|) - v(q)) |z| / eps``, eps such that the largest
+        perturbation has size 1e-4 W (a secant: the singular onset of shallower ellipse contacts, which limits itself, is left out); norms in scaled coordinates (rotations times the
+        bounding radius).  Warm-started from the last eigenvector when n is unchanged."""
+        scratch = np.zeros(8, dtype=np.int64)
+        z = self.eigenvector
+        if z is None or z.shape[0] != 3 * n or not np.all(np.isfinite(z)) or not np.any(z):
+            # a deterministic start with every component: the force velocities plus a
+            # fixed pattern, so that no mode is missed when v0 is small
+            z = v0 + np.cos(np.arange(3 * n) * 0.7548776662) * (np.max(np.abs(scale * v0)) + 1.0) / scale
+        eps = 1e-4 * self.model.width
+        rho = 0.0
+        for _ in range(RHO_ITERATIONS):
+            size = np.sqrt(np.dot(scale * z, scale * z))
+            if not (size > 0.0):
+                break
+            dz = eps / size * z
+            v, _ = self._velocity(n, q + dz, g, w, scratch)
+            self.rho_evaluations += 1
+            diff = v - v0
+            new = np.sqrt(np.dot(scale * diff, scale * diff)) / eps
+            z = diff
+            converged = abs(new - rho) <= RHO_TOLERANCE * new
+            rho = new
+            if converged:
+                break
+        self.eigenvector = z
+        return rho
+
+    # -- one step ----------------------------------------------------------------------
+    def _solve(self, n, qn, g0, g1, dt, scale, w, v0):
+        scratch = np.zeros(8, dtype=np.int64)
+        if self.rejected > self._rejected_seen or self.rho_age >= RHO_EVERY or self.eigenvector is None \
+                or self.eigenvector.shape[0] != 3 * n:
+            self.rho = self.spectral_radius(n, qn, g0, w, v0, scale)
+            self.rho_age = 0
+            self._rejected_seen = self.rejected
+        s = stages_for(dt * self.rho, self.max_stages)
+        if SAFETY * dt * self.rho > stability_bound(s):
+            return qn, v0, False  # needs more stages than allowed: a shorter step
+        # each stage sees the lengths of its own time: with the start-of-step lengths the
+        # stages relax towards the equilibrium of the old lengths, an error of a full
+        # step's growth (8x Euler's on a growing rod cluster)
+        cur = chebyshev_step(qn, v0, dt, s, lambda y, c: self._velocity(n, y, g0 + c * (g1 - g0), w, scratch)[0])
+        self.stage_count += s
+        self.rho_age += 1
+        v1, (vmax, _i, _worst, _wi, _wj) = self._velocity(n, cur, g1, w, scratch)
+        return cur, v1, vmax == vmax and vmax != np.inf

@@ -1,0 +1,102 @@
+"""Runge-Kutta-Chebyshev against explicit Euler on the default channel scene, in one run:
+each method evolves the same state (grown to t = 7 with Euler) for DURATION and the
+observables are averaged over snapshots every 0.05 (channel centre |y| < 5): Q_yy, the
+stress anisotropy, the packing fraction, the largest contact measure; plus wall time per
+unit simulated time, force evaluations and the spectral radius the RKC steps saw.
+Errors are against Euler with a fixed step of 1e-5.  The trajectories are chaotic: the
+row ``nudge`` (the default method from the same state moved by 1e-9 W) measures how far
+two equally good runs end apart, the floor below which an error means nothing.
+
+Run: python tests/bench/rkc_vs_euler.py OUT.json [DURATION]   (about 15 minutes)
+docs/speed_accuracy.md ("Runge-Kutta-Chebyshev") quotes this script's output.
+"""
+
+import json
+import sys
+import time
+
+import numpy as np
+
+from proliferate.engine import Engine, initial_state
+from proliferate.speed_accuracy.integrators import observables
+
+SCENES = (("rod", 4.0), ("ellipse", 2.0))
+METHODS = (
+    dict(step_control="fixed", dt_fixed=1e-5),  # reference
+    dict(),                                     # the default: Euler, adaptive
+    dict(nudge=1e-9),                           # the same from a state moved by 1e-9 W: the noise floor
+    dict(integrator="rkc", step_control="fixed", dt_fixed=1e-3),
+    dict(integrator="rkc", step_control="fixed", dt_fixed=2e-3),
+    dict(integrator="rkc", step_control="fixed", dt_fixed=5e-3),
+    dict(integrator="rkc", step_error=1e-2),
+)
+SAMPLE = 0.05
+BAND = 5.0
+
+
+def grown(shape, a_d, t=7.0):
+    cfg = dict(shape=shape, aspect=a_d, geometry="channel", seed=0)
+    eng = Engine(cfg)
+    st = initial_state(eng.cfg)
+    eng.advance(st, t)
+    return cfg, st
+
+
+def measure(cfg, st0, duration):
+    cfg = dict(cfg)
+    nudge = cfg.pop("nudge", 0.0)
+    if nudge:
+        st0 = st0.copy()
+        st0.x[: st0.n] += nudge * np.cos(np.arange(st0.n))  # a deterministic 1e-9 W displacement
+    eng = Engine(cfg)
+    eng.advance(st0.copy(), st0.t + 2e-4)  # compile outside the timing
+    eng = Engine(cfg)
+    s = st0.copy()
+    samples, seconds = [], 0.0
+    for k in range(1, int(round(duration / SAMPLE)) + 1):
+        t0 = time.perf_counter()
+        status, i, j, val, _w = eng.advance(s, st0.t + k * SAMPLE)
+        seconds += time.perf_counter() - t0
+        if status:
+            return {"status": int(status), "message": eng.error_message(status, s, i, j, val)}
+        samples.append(observables(eng.cfg, s, BAND))
+    out = {"status": 0, "seconds": seconds, "seconds_per_unit_time": seconds / duration, "steps": eng.steps,
+           "n_particles": int(s.n)}
+    out["force_evaluations"] = eng.stepper.force_evaluations if eng.stepper else eng.steps
+    if eng.stepper is not None and hasattr(eng.stepper, "rho"):
+        out.update(stages=eng.stepper.stage_count, rho_evaluations=eng.stepper.rho_evaluations,
+                   rejected=eng.stepper.rejected, last_rho=eng.stepper.rho)
+    for key in samples[0]:
+        vals = np.array([smp[key] for smp in samples])
+        out[key] = float(vals.mean())
+        out[key + "_sample_std"] = float(vals.std(ddof=1))
+    return out
+
+
+def main(path, duration=1.0):
+    rows = []
+    for shape, a_d in SCENES:
+        base, st = grown(shape, a_d)
+        ref = None
+        for extra in METHODS:
+            r = {"shape": shape, "a_d": a_d, "t_start": 7.0, "duration": duration, "integrator": "euler",
+                 **extra, **measure(dict(base, **extra), st, duration)}
+            if ref is None:
+                ref = r
+            elif r["status"] == 0:
+                r["speedup_vs_default"] = None
+                for key in ("Q_yy", "stress_anisotropy", "packing_fraction", "max_overlap"):
+                    r[key + "_error"] = abs(r[key] - ref[key])
+            print(json.dumps(r), flush=True)
+            rows.append(r)
+        default = next(r for r in rows if r["shape"] == shape and r.get("integrator") == "euler"
+                       and "dt_fixed" not in r and "nudge" not in r)
+        for r in rows:
+            if r["shape"] == shape and r["status"] == 0 and "speedup_vs_default" in r:
+                r["speedup_vs_default"] = default["seconds"] / r["seconds"]
+    with open(path, "w") as fh:
+        json.dump(rows, fh, indent=1)
+
+
+if __name__ == "__main__":
+    main(sys.argv[1], *(float(v) for v in sys.argv[2:3]))

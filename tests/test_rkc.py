@@ -1,0 +1,156 @@
+"""The Runge-Kutta-Chebyshev integrator (``integrator: rkc``): its stability polynomial
+against numpy's Chebyshev polynomials, its stage count, its spectral-radius estimate
+against the eigenvalues of the assembled Jacobian, first order against a fine explicit
+reference, stability far past the Euler limit, failure, determinism and resume."""
+
+import filecmp
+
+import numpy as np
+import pytest
+import scipy.sparse as sp
+import scipy.sparse.linalg as sla
+from numpy.polynomial import chebyshev as npcheb
+
+from proliferate.engine import Engine, SimulationError
+from proliferate.engine import dynamics as D
+from proliferate.engine.chebyshev import chebyshev_step, stability_bound, stage_coefficients, stages_for, SAFETY
+from proliferate.engine.jacobian import force_jacobian
+from proliferate.engine.model import new_work
+from proliferate.engine.simulation import Run
+from test_implicit import BASE, _advance, _cluster, _poses, _state
+
+
+def _P(s, z):
+    """Stability polynomial from numpy's Chebyshev series, independently of the engine."""
+    w0, w1, _b, _beta, _c = stage_coefficients(s)
+    Ts = npcheb.Chebyshev.basis(s)
+    return Ts(w0 + w1 * z) / Ts(w0)
+
+
+@pytest.mark.parametrize("s", [1, 2, 3, 5, 10, 40])
+def test_the_stages_apply_the_damped_chebyshev_polynomial(s):
+    beta = stability_bound(s)
+    z = np.linspace(-beta, 0.0, 201)
+    y = chebyshev_step(np.ones_like(z), z.copy(), 1.0, s, lambda v, c: z * v)
+    assert np.allclose(y, _P(s, z), rtol=0, atol=1e-10)
+    assert np.all(np.abs(y) <= 1.0 + 1e-12)  # stable on the whole interval
+    h = 1e-5  # first order: P(z) = 1 + z + O(z^2)
+    assert (_P(s, h) - _P(s, -h)) / (2 * h) == pytest.approx(1.0, rel=1e-6)
+    if s >= 2:  # the interval grows like s^2 (Euler: 2)
+        assert 1.8 * s * s < beta < 2.0 * s * s
+
+
+def test_the_stage_count_is_the_smallest_that_is_stable():
+    for dt_rho in (0.5, 3.0, 40.0, 1234.0):
+        s = stages_for(dt_rho, 500)
+        assert stability_bound(s) >= SAFETY * dt_rho
+        assert s == 1 or stability_bound(s - 1) < SAFETY * dt_rho
+    assert stages_for(1e9, 7) == 7
+
+
+@pytest.mark.parametrize("shape", ["rod", "ellipse"])
+def test_the_spectral_radius_estimate_matches_the_assembled_jacobian(shape):
+    cfg = dict(BASE, shape=shape, rod_contact_point="closest", integrator="rkc")
+    eng = Engine(cfg)
+    m = eng.model
+    x, y, th, g = _cluster(shape, n=9, seed=2)
+    n = len(x)
+    w = new_work(n)
+    D.particle_bodies(n, m, g, th, w)
+    rows, cols, vals = force_jacobian(n, m, eng.grid, x, y, th, w)
+    mob = np.concatenate([w.mut[:n], w.mut[:n], w.mur[:n]])
+    A = sp.diags(mob) @ sp.coo_matrix((vals, (rows, cols)), shape=(3 * n, 3 * n)).tocsr()
+    exact = np.abs(np.linalg.eigvals(A.toarray())).max()
+    q = np.concatenate([x, y, th])
+    stp = eng.stepper
+    v0, _ = stp._velocity(n, q, g, w, np.zeros(8, dtype=np.int64))
+    scale = np.concatenate([np.ones(2 * n), w.rb[:n]])
+    est = stp.spectral_radius(n, q, g, w, v0, scale)
+    # a power iteration stopped at 5% change approaches from below
+    assert 0.8 * exact < est < 1.05 * exact, (est, exact)
+
+
+def test_first_order_in_dt_against_a_fine_reference():
+    """Eight growing rods (closest-point rule, the paper's), relaxed first, then 0.03
+    time units with fixed steps 1.6e-3, 8e-4, 4e-4 (two to four stages) against Euler at
+    1e-7: the error halves with the step, and it is below Euler's at the same step
+    (first-order error constant 1/3 against Euler's 1/2; with all stages at the
+    start-of-step lengths it was 8 times Euler's)."""
+    x, y, th, g = _cluster("rod", n=8, seed=5)
+    cfg = dict(BASE, shape="rod", rod_contact_point="closest")
+    st, _ = _advance(dict(cfg, step_control="fixed", dt_fixed=1e-6), _state(x, y, th, g), 0.01)
+    T = st.t + 0.03
+    ref, _ = _advance(dict(cfg, step_control="fixed", dt_fixed=1e-7), st, T)
+    errs = []
+    for dt in (1.6e-3, 8e-4, 4e-4):
+        s, eng = _advance(dict(cfg, integrator="rkc", step_control="fixed", dt_fixed=dt), st, T)
+        assert eng.stepper.stage_count > eng.steps  # more than one stage per step
+        errs.append(np.abs(_poses(s, 8) - _poses(ref, 8)).max())
+    moved = np.abs(_poses(ref, 8) - _poses(st, 8)).max()
+    assert moved > 1e-2 and errs[0] < 0.01 * moved
+    ratios = [errs[0] / errs[1], errs[1] / errs[2]]
+    assert all(1.7 < r < 2.3 for r in ratios), (errs, ratios)
+    e, _ = _advance(dict(cfg, step_control="fixed", dt_fixed=4e-4), st, T)
+    assert errs[2] < np.abs(_poses(e, 8) - _poses(ref, 8)).max()
+
+
+def test_steps_far_past_the_euler_limit_stay_stable():
+    """Ten growing ellipses, relaxed first: RKC at 50x the linear Euler limit 2/rho
+    follows the fine reference.  (Euler itself survives 5x that limit here, with a
+    larger error: the chord law's force grows only like the square root of the depth,
+    so the linearly unstable modes saturate; that is why the explicit default works.)"""
+    x, y, th, g = _cluster("ellipse", n=10, seed=7)
+    cfg = dict(BASE, shape="ellipse", step_control="fixed")
+    st, _ = _advance(dict(cfg, dt_fixed=1e-6), _state(x, y, th, g), 0.01)
+    eng = Engine(dict(cfg, integrator="rkc"))
+    n = st.n
+    w = new_work(n)
+    q = _poses(st, n)
+    v0, _ = eng.stepper._velocity(n, q, st.g[:n], w, np.zeros(8, dtype=np.int64))
+    rho = eng.stepper.spectral_radius(n, q, st.g[:n], w, v0, np.concatenate([np.ones(2 * n), w.rb[:n]]))
+    dt_euler = 2.0 / rho
+    T = st.t + 1000 * dt_euler
+    ref, _ = _advance(dict(cfg, dt_fixed=0.05 * dt_euler), st, T)
+    s, eng = _advance(dict(cfg, integrator="rkc", dt_fixed=50 * dt_euler), st, T)
+    assert eng.stepper.stage_count / eng.steps >= 5  # it did need the stages
+    moved = np.abs(_poses(ref, n) - _poses(st, n)).max()
+    assert moved > 1e-3
+    assert np.abs(_poses(s, n) - _poses(ref, n)).max() < 0.05 * moved
+
+
+def test_a_step_that_needs_more_stages_than_allowed_stops_with_the_documented_error(tmp_path):
+    cfg = dict(BASE, shape="rod", integrator="rkc", rkc_max_stages=1, step_control="fixed", dt_fixed=5e-3,
+               t_end=4.0)  # the first contacts after the first divisions need more than one stage
+    with pytest.raises(SimulationError, match="the rkc step went unstable or needed more than rkc_max_stages.*raise rkc_max_stages"):
+        Run(cfg, str(tmp_path / "a.nc")).run()
+
+
+SMALL_RKC = dict(shape="rod", aspect=2.0, geometry="disk", disk_radius=5.0, t_end=0.8, seed=1,
+                 integrator="rkc", step_error=1e-2, progress_interval=1e9)
+
+
+def test_rkc_runs_are_the_same_bytes_for_any_thread_count(tmp_path):
+    a, b = str(tmp_path / "a.nc"), str(tmp_path / "b.nc")
+    Run(dict(SMALL_RKC, threads=1), a).run()
+    Run(dict(SMALL_RKC, threads=2), b).run()
+    assert filecmp.cmp(a, b, shallow=False)
+
+
+def test_an_interrupted_rkc_run_resumes_to_the_identical_file(tmp_path, monkeypatch):
+    ref, out = str(tmp_path / "ref.nc"), str(tmp_path / "out.nc")
+    Run(SMALL_RKC, ref).run()
+    calls = {"n": 0}
+    original = Engine.advance
+
+    def interrupted(self, st, t_target):
+        calls["n"] += 1
+        if calls["n"] == 5:
+            raise KeyboardInterrupt
+        return original(self, st, t_target)
+
+    monkeypatch.setattr(Engine, "advance", interrupted)
+    with pytest.raises(KeyboardInterrupt):
+        Run(dict(SMALL_RKC, checkpoint_interval=0), out).run()
+    monkeypatch.setattr(Engine, "advance", original)
+    Run(dict(SMALL_RKC, checkpoint_interval=0), out).run()
+    assert filecmp.cmp(out, ref, shallow=False)
