@@ -9,7 +9,8 @@ from ..plots.common import SHAPE_STYLE, plt, save_figure
 from .integrators import OBSERVABLES
 
 METHOD_STYLE = {("euler", "adaptive"): ("tab:blue", "o"), ("heun", "adaptive"): ("tab:orange", "s"),
-                ("euler", "fixed"): ("tab:gray", "^"), ("heun", "fixed"): ("tab:brown", "v")}
+                ("euler", "fixed"): ("tab:gray", "^"), ("heun", "fixed"): ("tab:brown", "v"),
+                ("rkc", "fixed"): ("tab:green", "D")}
 
 
 def integrator_figure(paths, stem):
