@@ -4,8 +4,10 @@ observables are averaged over snapshots every 0.05 (channel centre |y| < 5): Q_y
 stress anisotropy, the packing fraction, the largest contact measure; plus wall time per
 unit simulated time, force evaluations and the spectral radius the RKC steps saw.
 Errors are against Euler with a fixed step of 1e-5.  The trajectories are chaotic: the
-row ``nudge`` (the default method from the same state moved by 1e-9 W) measures how far
-two equally good runs end apart, the floor below which an error means nothing.
+rows ``nudge`` (the default method from the same state moved by 1e-9 W and 1e-4 W)
+measure how far two equally good runs end apart: after 1e-9 W they are still close
+(the floor for methods that stay on the reference's trajectory), after 1e-4 W they have
+decorrelated like any method with a different step (the floor for those).
 
 Run: python tests/bench/rkc_vs_euler.py OUT.json [DURATION]   (about 15 minutes; writes OUT.md too)
      python tests/bench/rkc_vs_euler.py --table OUT.json      (the markdown again)
@@ -26,6 +28,7 @@ METHODS = (
     dict(step_control="fixed", dt_fixed=1e-5),  # reference
     dict(),                                     # the default: Euler, adaptive
     dict(nudge=1e-9),                           # the same from a state moved by 1e-9 W: the noise floor
+    dict(nudge=1e-4),                           # ... moved by 1e-4 W: decorrelated within the window
     dict(integrator="rkc", step_control="fixed", dt_fixed=1e-3),
     dict(integrator="rkc", step_control="fixed", dt_fixed=2e-3),
     dict(integrator="rkc", step_control="fixed", dt_fixed=5e-3),
@@ -48,7 +51,7 @@ def measure(cfg, st0, duration):
     nudge = cfg.pop("nudge", 0.0)
     if nudge:
         st0 = st0.copy()
-        st0.x[: st0.n] += nudge * np.cos(np.arange(st0.n))  # a deterministic 1e-9 W displacement
+        st0.x[: st0.n] += nudge * np.cos(np.arange(st0.n))  # a deterministic displacement
     eng = Engine(cfg)
     eng.advance(st0.copy(), st0.t + 2e-4)  # compile outside the timing
     eng = Engine(cfg)

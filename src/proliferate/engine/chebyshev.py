@@ -23,8 +23,8 @@ each rate evaluated with the particle lengths at the stage's own time ``t + c_j 
 (``c_j = w1 T_j'(w0) / T_j(w0)``), then growth ``g += dt gamma``.  ``s`` is the smallest with
 ``beta(s) >= 1.2 dt rho``, ``rho`` the spectral radius of ``dv/dq`` from a nonlinear
 power iteration (finite differences of v, warm-started from the last eigenvector),
-renewed every ``RHO_EVERY`` steps, after every rejected step and at every snapshot
-(so that resumed runs are byte-identical).  The step itself is set
+renewed every ``RHO_EVERY`` steps (divisions and removals in between keep it), after
+every rejected step and at every snapshot (so that resumed runs are byte-identical).  The step itself is set
 by accuracy (``stepper.PoseStepper``); ``rkc_max_stages`` caps s, and a step that
 would need more is shortened.
 """
@@ -113,7 +113,9 @@ class ChebyshevStepper(PoseStepper):
     def spectral_radius(self, n, q, g, w, v0, scale):
         """Largest |eigenvalue| of dv/dq at q by a nonlinear power iteration: each
         iterate ``z -> (v(q + eps z/|z|) - v(q)) |z| / eps``, eps such that the largest
-        perturbation has size 1e-4 W (a secant: the singular onset of shallower ellipse contacts, which limits itself, is left out); norms in scaled coordinates (rotations times the
+        perturbation has size 1e-6 W (the tangent: a secant of 1e-4 W leaves out the
+        singular onset of shallow ellipse contacts, and those modes, integrated unstably,
+        biased Q_yy by 0.03 on the default ellipse channel, docs/rkc_bench_secant.md); norms in scaled coordinates (rotations times the
         bounding radius).  Warm-started from the last eigenvector when n is unchanged."""
         scratch = np.zeros(8, dtype=np.int64)
         z = self.eigenvector
@@ -121,7 +123,7 @@ class ChebyshevStepper(PoseStepper):
             # a deterministic start with every component: the force velocities plus a
             # fixed pattern, so that no mode is missed when v0 is small
             z = v0 + np.cos(np.arange(3 * n) * 0.7548776662) * (np.max(np.abs(scale * v0)) + 1.0) / scale
-        eps = 1e-4 * self.model.width
+        eps = 1e-6 * self.model.width
         rho = 0.0
         for _ in range(RHO_ITERATIONS):
             size = np.sqrt(np.dot(scale * z, scale * z))
@@ -143,8 +145,8 @@ class ChebyshevStepper(PoseStepper):
     # -- one step ----------------------------------------------------------------------
     def _solve(self, n, qn, g0, g1, dt, scale, w, v0):
         scratch = np.zeros(8, dtype=np.int64)
-        if self.rejected > self._rejected_seen or self.rho_age >= RHO_EVERY or self.eigenvector is None \
-                or self.eigenvector.shape[0] != 3 * n:
+        # a division or removal changes rho little: the estimate is kept until it is due
+        if self.rejected > self._rejected_seen or self.rho_age >= RHO_EVERY or self.eigenvector is None:
             self.rho = self.spectral_radius(n, qn, g0, w, v0, scale)
             self.rho_age = 0
             self._rejected_seen = self.rejected
