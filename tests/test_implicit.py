@@ -170,6 +170,40 @@ def test_incremental_potential_decreases_in_every_accepted_step():
         assert E_before > 0 and E_after < E_before, (E_before, E_after)
 
 
+def test_the_energy_solver_lowers_the_incremental_potential_at_every_iterate():
+    """Ten pressed ellipses, one step of 1e-3 (far past the explicit limit): the
+    solver's incremental potential falls at every Newton iterate, and its value at the
+    end equals an independent one (shapely lens areas of 4096-gons for U)."""
+    import shapely.affinity as sa
+    import shapely.geometry as sg
+    from proliferate.shapes import ellipse
+
+    x, y, th, g = _cluster("ellipse", n=10, seed=3)
+    st = _state(x, y, th, g)
+    dt = 1e-3
+    eng = Engine(dict(BASE, shape="ellipse", integrator="implicit", step_control="fixed", dt_fixed=dt))
+    before = st.copy()
+    status, i, j, val, _w = eng.advance(st, dt)
+    assert status == D.OK, eng.error_message(status, st, i, j, val)
+    trace = np.array(eng.stepper.trace)
+    assert len(trace) >= 3 and np.all(np.diff(trace) < 0), trace
+    m = eng.model
+    n = st.n
+    L = (1 + st.g[:n]) * m.a_d * m.width / 2
+
+    def outline(k):
+        p = sa.scale(sg.Point(0, 0).buffer(1.0, 1024), L[k] / 2, m.width / 2, origin=(0, 0))
+        return sa.translate(sa.rotate(p, st.theta[k], use_radians=True, origin=(0, 0)), st.x[k], st.y[k])
+
+    polys = [outline(k) for k in range(n)]
+    U = m.stiffness * sum(polys[a].intersection(polys[b]).area for a in range(n) for b in range(a + 1, n))
+    area = np.array([ellipse.area(Lk, m.width, 0.0) for Lk in L])
+    J = np.array([ellipse.polar_moment(Lk, m.width, 0.0) for Lk in L])
+    kinetic = (np.sum(((st.x[:n] - before.x[:n]) ** 2 + (st.y[:n] - before.y[:n]) ** 2) * m.friction * area)
+               + np.sum((st.theta[:n] - before.theta[:n]) ** 2 * m.friction * J)) / (2 * dt)
+    assert kinetic + U == pytest.approx(trace[-1], rel=1e-4)
+
+
 def test_a_solver_that_cannot_converge_stops_with_the_documented_error(tmp_path):
     cfg = dict(BASE, shape="rod", integrator="implicit", implicit_max_newton=1, implicit_tol=1e-300,
                dt_min=1e-4, t_end=0.2)

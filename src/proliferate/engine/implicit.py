@@ -35,6 +35,7 @@ from .._numba import jit
 from . import dynamics as D
 from .energy import contact_energy, kinetic_term
 from .jacobian import block_solve, csr_matvec, force_jacobian, hessian_matrix, potential_hessian, system_matrix
+from ..shapes import rod as rod_shape
 from .stepper import PoseStepper
 
 
@@ -151,7 +152,8 @@ class ImplicitStepper(PoseStepper):
         self.tol = float(cfg["implicit_tol"])
         self.max_newton = int(cfg["implicit_max_newton"])
         # the incremental potential is a merit function only for conservative laws
-        self.conservative = not self.model.centroid
+        # (ellipses always; rods with the closest-point rule)
+        self.conservative = self.model.shape != rod_shape.CODE or not self.model.centroid
         self.energy_evaluations = 0
         self.jacobians = 0
         self.trace = []  # incremental potential of each Newton iterate of the last solve
