@@ -164,6 +164,27 @@ def _common_attr(rows, name):
     return values.pop()
 
 
+def _tail_statistics_grid(ds, pool, names, subsets, mean_g, low, top):
+    """``binned_tail_statistics`` of the runs' binned sums pooled over the dims ``pool``:
+    per name an array over (shape, a_d, [seed unless pooled], subset), NaN where the
+    pool has no samples.  One function for the pooled values and the per-seed ones."""
+    summed = {key: ds[f"{key}_sum" if key != "n" else "n"].sum(pool, skipna=True)
+              for key in ("n", "v_par_sq", "v_perp_sq", "order")}
+    lead = ("shape", "a_d") + (() if "seed" in pool else ("seed",))
+    size = tuple(len(ds[d]) for d in lead)
+    out = {name: np.full(size + (len(subsets),), np.nan) for name in names}
+    for idx in np.ndindex(*size):
+        at = {d: ds[d].values[k] for d, k in zip(lead, idx)}
+        sums = {key: summed[key].sel(at).values for key in summed}
+        if sums["n"].sum() <= 0:
+            continue
+        stats = A.binned_tail_statistics(sums, ensemble_aspect(float(at["a_d"]), mean_g), low=low, top=top)
+        for s, subset in enumerate(subsets):
+            for name in names:
+                out[name][idx + (s,)] = stats[subset][name]
+    return out
+
+
 def aggregate_local_velocity(paths, low=0.10, top=0.01):
     """Local-velocity statistics per (shape, a_d), pooled over geometries and seeds:
     ``v_par_sq``, ``v_perp_sq``, ``local_order``, ``velocity_ratio``, ``viscous_flux`` and
@@ -172,20 +193,9 @@ def aggregate_local_velocity(paths, low=0.10, top=0.01):
     rows = _load(paths)
     mean_g = _common_attr(rows, "mean_growth_progress")
     ds = aggregate_runs(rows, by_geometry=True)
-    summed = {key: ds[f"{key}_sum" if key != "n" else "n"].sum(("geometry", "seed"), skipna=True)
-              for key in ("n", "v_par_sq", "v_perp_sq", "order")}
     names = ("v_par_sq", "v_perp_sq", "local_order", "velocity_ratio", "viscous_flux", "n")
     subsets = ("low10", "top1")
-    out = {name: np.full((len(ds.shape), len(ds.a_d), 2), np.nan) for name in names}
-    for i, shape in enumerate(ds.shape.values):
-        for j, a_d in enumerate(ds.a_d.values):
-            sums = {key: summed[key].sel(shape=shape, a_d=a_d).values for key in summed}
-            if sums["n"].sum() <= 0:
-                continue
-            stats = A.binned_tail_statistics(sums, ensemble_aspect(float(a_d), mean_g), low=low, top=top)
-            for s, subset in enumerate(subsets):
-                for name in names:
-                    out[name][i, j, s] = stats[subset][name]
+    out = _tail_statistics_grid(ds, ("geometry", "seed"), names, subsets, mean_g, low, top)
     long = {"v_par_sq": "<v_par^2> relative to the neighbours' rigid motion",
             "v_perp_sq": "<v_perp^2> relative to the neighbours' rigid motion",
             "local_order": "mean local order", "velocity_ratio": "sqrt(<v_par^2>/<v_perp^2>)",
@@ -199,18 +209,7 @@ def aggregate_local_velocity(paths, low=0.10, top=0.01):
     agg["a_e"] = ("a_d", ensemble_aspect(ds.a_d.values, mean_g),
                   {"units": "1", "long_name": f"ensemble aspect (1 + <g>) a_d / 2, <g> = {mean_g:.4f} from the growth-rate bounds"})
     # the same statistics seed by seed (geometries pooled), for their spread
-    per_seed = {name: np.full((len(ds.shape), len(ds.a_d), len(ds.seed), 2), np.nan) for name in names}
-    for i, shape in enumerate(ds.shape.values):
-        for j, a_d in enumerate(ds.a_d.values):
-            for k, seed in enumerate(ds.seed.values):
-                sums = {key: ds[f"{key}_sum" if key != "n" else "n"].sel(shape=shape, a_d=a_d, seed=seed).sum("geometry", skipna=True).values
-                        for key in ("n", "v_par_sq", "v_perp_sq", "order")}
-                if sums["n"].sum() <= 0:
-                    continue
-                stats = A.binned_tail_statistics(sums, ensemble_aspect(float(a_d), mean_g), low=low, top=top)
-                for s_, subset in enumerate(subsets):
-                    for name in names:
-                        per_seed[name][i, j, k, s_] = stats[subset][name]
+    per_seed = _tail_statistics_grid(ds, ("geometry",), names, subsets, mean_g, low, top)
     for name in names[:-1]:
         spread = seed_spread(xr.DataArray(per_seed[name], dims=("shape", "a_d", "seed", "subset")))
         agg[f"{name}_seed_std"] = (("shape", "a_d", "subset"), spread.values,
