@@ -88,6 +88,7 @@ class Claim:
     test: str  # what is tested here
     sources: str  # aggregate variables
     evaluate: object  # (aggregates) -> (effects, runs, note)
+    shapes: tuple = ("rod", "ellipse")  # the shapes the claim compares or is about
 
 
 # -- reading the aggregates ---------------------------------------------------------
@@ -504,21 +505,21 @@ CLAIMS = [
     Claim("Q_yy_sign", "2A", "Q_yy < 0 for oblate and > 0 for prolate growth, the switch close to a_d = 4/3",
           "every a_d < 4/3 has Q_yy < 0 and every a_d > 4/3 has Q_yy > 0, both shapes", "channel.Q_yy", _q_sign),
     Claim("prolate_rods_full_order", "2A", "prolate rods reach maximal channel order for a_d > 4",
-          "rods: Q_yy >= 0.9 at every a_d >= 4", "channel.Q_yy", _prolate_rods_order),
+          "rods: Q_yy >= 0.9 at every a_d >= 4", "channel.Q_yy", _prolate_rods_order, shapes=('rod',)),
     Claim("oblate_ellipses_mirror", "2A", "oblate ellipses approximately mimic prolate ones at the inverse aspect",
-          "|Q_yy(a_d) + Q_yy(1/a_d)| < 0.15 for every pair of reciprocal a_d", "channel.Q_yy", _ellipses_mirror),
+          "|Q_yy(a_d) + Q_yy(1/a_d)| < 0.15 for every pair of reciprocal a_d", "channel.Q_yy", _ellipses_mirror, shapes=('ellipse',)),
     Claim("oblate_rods_disordered", "2A", "oblate rods remain largely disordered and align only a little",
           "|Q_yy| of rods below that of ellipses at every a_d < 1", "channel.Q_yy", _oblate_rods_disordered),
     Claim("ellipse_oblate_excess", "2B", "strongly oblate ellipses: up to 30% excess |sigma_xx|",
-          "excess |sigma_xx|/|sigma_yy| - 1 within 30% ± 10% at the smallest a_d < 1", "channel.stress_anisotropy", _ellipse_oblate_excess),
+          "excess |sigma_xx|/|sigma_yy| - 1 within 30% ± 10% at the smallest a_d < 1", "channel.stress_anisotropy", _ellipse_oblate_excess, shapes=('ellipse',)),
     Claim("ellipse_prolate_excess", "2B", "ellipses: excess drops to 10-15% once a_d > 1",
-          "excess within [5%, 20%] at every a_d > 1", "channel.stress_anisotropy", _ellipse_prolate_excess),
+          "excess within [5%, 20%] at every a_d > 1", "channel.stress_anisotropy", _ellipse_prolate_excess, shapes=('ellipse',)),
     Claim("rods_fall_and_invert", "2C", "rods: roughly linear fall of the excess for 2 < a_d < 4, then negative anisotropy",
           "excess lower at the largest a_d >= 4 than at the smallest a_d in [2, 4), and negative there", "channel.stress_anisotropy",
-          _rods_fall_and_invert),
+          _rods_fall_and_invert, shapes=('rod',)),
     Claim("rods_minimum_near_one", "2C", "rods: local minimum of |sigma_xx| near a_d = 1, steep rise below",
           "the excess at the a_d nearest 1 is below its grid neighbours on both sides", "channel.stress_anisotropy",
-          _rods_minimum_near_one),
+          _rods_minimum_near_one, shapes=('rod',)),
     Claim("v_dev_min_near_two", "3B", "v_dev is smallest near a_d = 2 for both models and rises in both directions",
           "v_dev at the a_d nearest 2 (within [1.5, 3]) below every other a_d", "disk.v_dev", _v_dev_min_near_two),
     Claim("v_dev_steeper_for_rods", "3B", "v_dev rises steeply for rods, gradually for ellipses",
@@ -527,27 +528,27 @@ CLAIMS = [
           "xi_global of ellipses above rods at the most anisotropic a_d (>= 3 or <= 1/3; else >= 2 or <= 0.5)", "disk.xi_global",
           _global_order),
     Claim("rods_tip_side_peak", "3D", "rods with a_d < 2 show a second peak of touching-pair angles at 90 degrees",
-          "the density in the last angle bin above its dip between 45 and 80 degrees", "disk.pair_angle_density", _rods_tip_side_peak),
+          "the density in the last angle bin above its dip between 45 and 80 degrees", "disk.pair_angle_density", _rods_tip_side_peak, shapes=('rod',)),
     Claim("ellipses_critical", "3F", "ellipses' correlations decay overdamped, at critical damping mu = 1",
-          "pooled-fit mu >= 0.95 at every a_d >= 2 or <= 0.5", "disk.fit_mu, disk.fit_mu_err", _ellipses_critical),
+          "pooled-fit mu >= 0.95 at every a_d >= 2 or <= 0.5", "disk.fit_mu, disk.fit_mu_err", _ellipses_critical, shapes=('ellipse',)),
     Claim("ellipse_decay_grows", "3F", "the ellipses' decay length 1/omega grows strongly with anisotropy",
           "pooled-fit omega at |log a_d| >= log 2 below omega at the a_d nearest 4/3", "disk.fit_omega, disk.fit_omega_err",
-          _ellipse_decay_grows),
+          _ellipse_decay_grows, shapes=('ellipse',)),
     Claim("prolate_rods_pack_at_order", "4A", "strongly prolate rods pack most efficiently at perfect order",
           "the order bin of the largest mean packing (>= 20 boxes) above 0.8, rods a_d >= 4", "packing.phi_mean, packing.n",
-          _prolate_rods_pack_at_order),
+          _prolate_rods_pack_at_order, shapes=('rod',)),
     Claim("order_at_or_above_best_packing", "4B/C", "the channel order of prolate particles and of oblate ellipses is near or above the most packing-efficient order",
           "|Q_yy| + half a bin at or above the densest order bin (not for oblate rods)", "channel.Q_yy, packing.phi_mean",
           _channel_order_at_or_above_best_packing),
     Claim("ellipse_ratio_follows_ae", "5E", "the ellipses' velocity ratio follows the ensemble aspect a_e very closely",
-          "top-1% ratio within 25% of a_e at every a_d", "local_velocity.velocity_ratio, local_velocity.a_e", _ellipse_ratio_follows_ae),
+          "top-1% ratio within 25% of a_e at every a_d", "local_velocity.velocity_ratio, local_velocity.a_e", _ellipse_ratio_follows_ae, shapes=('ellipse',)),
     Claim("rod_ratio", "5E", "rods follow a_e approximately for 1 < a_d < 4, strongly anisotropic outside",
-          "within 25% of a_e for 1 < a_d < 4, off by more than 1.5x outside", "local_velocity.velocity_ratio, local_velocity.a_e", _rod_ratio),
+          "within 25% of a_e for 1 < a_d < 4, off by more than 1.5x outside", "local_velocity.velocity_ratio, local_velocity.a_e", _rod_ratio, shapes=('rod',)),
     Claim("top_order_large", "5D", "top-1% local order is large for strongly oblate and prolate a_d",
           "top-1% local order >= 0.95 at a_d <= 0.5 and >= 4", "local_velocity.local_order", _top_order_large),
     Claim("ellipse_flux_flat_with_step", "5F", "ellipses' viscous relaxation is nearly independent of a_d, with a step between oblate and prolate",
           "flux varies < 25% on each side of the transition; the sides differ by > 25%", "local_velocity.viscous_flux",
-          _ellipse_flux_flat_with_step),
+          _ellipse_flux_flat_with_step, shapes=('ellipse',)),
     Claim("rod_flux_suppressed", "5F", "rods' viscous relaxation is suppressed in the strongly ordering regime, oblate and prolate",
           "rods' flux below ellipses' at a_d <= 0.5 and >= 4", "local_velocity.viscous_flux", _rod_flux_suppressed),
 ]
@@ -571,12 +572,6 @@ def flagged_runs(overlap):
     return out
 
 
-# the shapes a claim compares or is about (all others: both)
-SHAPES_OF = {"prolate_rods_full_order": ("rod",), "oblate_ellipses_mirror": ("ellipse",), "ellipse_oblate_excess": ("ellipse",),
-             "ellipse_prolate_excess": ("ellipse",), "rods_fall_and_invert": ("rod",), "rods_minimum_near_one": ("rod",),
-             "rods_tip_side_peak": ("rod",), "ellipses_critical": ("ellipse",), "ellipse_decay_grows": ("ellipse",),
-             "prolate_rods_pack_at_order": ("rod",), "ellipse_ratio_follows_ae": ("ellipse",), "rod_ratio": ("rod",),
-             "ellipse_flux_flat_with_step": ("ellipse",)}
 
 
 def _shapes_run(agg):
@@ -589,7 +584,7 @@ def evaluate(agg):
     have = _shapes_run(agg)
     rows = []
     for claim in CLAIMS:
-        missing = [s for s in SHAPES_OF.get(claim.key, ("rod", "ellipse")) if s not in have]
+        missing = [s for s in claim.shapes if s not in have]
         try:
             effects, runs, note = claim.evaluate(agg)
         except KeyError as err:  # an aggregate this grid did not make
