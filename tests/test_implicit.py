@@ -1,5 +1,6 @@
 """The implicit (backward Euler) integrator: its Jacobian, its order, the incremental
-potential, agreement with explicit Euler, failure, determinism and resume."""
+potential, agreement with explicit Euler, failure; determinism and resume of both
+Python-stepped integrators (implicit and rkc)."""
 
 import filecmp
 
@@ -211,20 +212,29 @@ def test_a_solver_that_cannot_converge_stops_with_the_documented_error(tmp_path)
         Run(cfg, str(tmp_path / "a.nc")).run()
 
 
-SMALL_IMPLICIT = dict(shape="ellipse", aspect=2.0, geometry="disk", disk_radius=5.0, t_end=0.8, seed=1,
-                      integrator="implicit", step_error=1e-2, progress_interval=1e9)
+# the integrators that step from Python (engine/stepper.py) share these guarantees
+SMALL_RUNS = {
+    "implicit": dict(shape="ellipse", aspect=2.0, geometry="disk", disk_radius=5.0, t_end=0.8, seed=1,
+                     integrator="implicit", step_error=1e-2, progress_interval=1e9),
+    "rkc": dict(shape="rod", aspect=2.0, geometry="disk", disk_radius=5.0, t_end=0.8, seed=1,
+                integrator="rkc", step_error=1e-2, progress_interval=1e9),
+}
 
 
-def test_implicit_runs_are_the_same_bytes_for_any_thread_count(tmp_path):
+@pytest.mark.parametrize("integrator", sorted(SMALL_RUNS))
+def test_runs_are_the_same_bytes_for_any_thread_count(tmp_path, integrator):
+    cfg = SMALL_RUNS[integrator]
     a, b = str(tmp_path / "a.nc"), str(tmp_path / "b.nc")
-    Run(dict(SMALL_IMPLICIT, threads=1), a).run()
-    Run(dict(SMALL_IMPLICIT, threads=2), b).run()
+    Run(dict(cfg, threads=1), a).run()
+    Run(dict(cfg, threads=2), b).run()
     assert filecmp.cmp(a, b, shallow=False)
 
 
-def test_an_interrupted_implicit_run_resumes_to_the_identical_file(tmp_path, monkeypatch):
+@pytest.mark.parametrize("integrator", sorted(SMALL_RUNS))
+def test_an_interrupted_run_resumes_to_the_identical_file(tmp_path, monkeypatch, integrator):
+    cfg = SMALL_RUNS[integrator]
     ref, out = str(tmp_path / "ref.nc"), str(tmp_path / "out.nc")
-    Run(SMALL_IMPLICIT, ref).run()
+    Run(cfg, ref).run()
     calls = {"n": 0}
     original = Engine.advance
 
@@ -236,7 +246,7 @@ def test_an_interrupted_implicit_run_resumes_to_the_identical_file(tmp_path, mon
 
     monkeypatch.setattr(Engine, "advance", interrupted)
     with pytest.raises(KeyboardInterrupt):
-        Run(dict(SMALL_IMPLICIT, checkpoint_interval=0), out).run()
+        Run(dict(cfg, checkpoint_interval=0), out).run()
     monkeypatch.setattr(Engine, "advance", original)
-    Run(dict(SMALL_IMPLICIT, checkpoint_interval=0), out).run()
+    Run(dict(cfg, checkpoint_interval=0), out).run()
     assert filecmp.cmp(out, ref, shallow=False)

@@ -1,9 +1,8 @@
 """The Runge-Kutta-Chebyshev integrator (``integrator: rkc``): its stability polynomial
 against numpy's Chebyshev polynomials, its stage count, its spectral-radius estimate
 against the eigenvalues of the assembled Jacobian, first order against a fine explicit
-reference, stability far past the Euler limit, failure, determinism and resume."""
-
-import filecmp
+reference, stability far past the Euler limit, failure (determinism and resume:
+test_implicit.py, parametrized over both Python-stepped integrators)."""
 
 import numpy as np
 import pytest
@@ -123,34 +122,3 @@ def test_a_step_that_needs_more_stages_than_allowed_stops_with_the_documented_er
                t_end=4.0)  # the first contacts after the first divisions need more than one stage
     with pytest.raises(SimulationError, match="the rkc step went unstable or needed more than rkc_max_stages.*raise rkc_max_stages"):
         Run(cfg, str(tmp_path / "a.nc")).run()
-
-
-SMALL_RKC = dict(shape="rod", aspect=2.0, geometry="disk", disk_radius=5.0, t_end=0.8, seed=1,
-                 integrator="rkc", step_error=1e-2, progress_interval=1e9)
-
-
-def test_rkc_runs_are_the_same_bytes_for_any_thread_count(tmp_path):
-    a, b = str(tmp_path / "a.nc"), str(tmp_path / "b.nc")
-    Run(dict(SMALL_RKC, threads=1), a).run()
-    Run(dict(SMALL_RKC, threads=2), b).run()
-    assert filecmp.cmp(a, b, shallow=False)
-
-
-def test_an_interrupted_rkc_run_resumes_to_the_identical_file(tmp_path, monkeypatch):
-    ref, out = str(tmp_path / "ref.nc"), str(tmp_path / "out.nc")
-    Run(SMALL_RKC, ref).run()
-    calls = {"n": 0}
-    original = Engine.advance
-
-    def interrupted(self, st, t_target):
-        calls["n"] += 1
-        if calls["n"] == 5:
-            raise KeyboardInterrupt
-        return original(self, st, t_target)
-
-    monkeypatch.setattr(Engine, "advance", interrupted)
-    with pytest.raises(KeyboardInterrupt):
-        Run(dict(SMALL_RKC, checkpoint_interval=0), out).run()
-    monkeypatch.setattr(Engine, "advance", original)
-    Run(dict(SMALL_RKC, checkpoint_interval=0), out).run()
-    assert filecmp.cmp(out, ref, shallow=False)

@@ -15,13 +15,17 @@ docs/speed_accuracy.md ("Runge-Kutta-Chebyshev") quotes this script's output.
 """
 
 import json
+import os
 import sys
 import time
 
 import numpy as np
 
-from proliferate.engine import Engine, initial_state
+from proliferate.engine import Engine
 from proliferate.speed_accuracy.integrators import observables
+
+sys.path.insert(0, os.path.dirname(__file__))
+from implicit_vs_euler import grown  # noqa: E402  (the same grown scene)
 
 SCENES = (("rod", 4.0), ("ellipse", 2.0))
 METHODS = (
@@ -36,14 +40,6 @@ METHODS = (
 )
 SAMPLE = 0.05
 BAND = 5.0
-
-
-def grown(shape, a_d, t=7.0):
-    cfg = dict(shape=shape, aspect=a_d, geometry="channel", seed=0)
-    eng = Engine(cfg)
-    st = initial_state(eng.cfg)
-    eng.advance(st, t)
-    return cfg, st
 
 
 def measure(cfg, st0, duration):

@@ -207,6 +207,19 @@ class ImplicitStepper(PoseStepper):
             return self._solve_energy(n, qn, g1, dt, scale, w, v_guess)
         return self._solve_residual(n, qn, g1, dt, scale, w, v_guess)
 
+    def _residual_of(self, n, qn, g1, dt, scale, w):
+        """The function q -> (v(q), R(q) = q - q^n - dt v(q), largest and summed square
+        scaled residual) of one step."""
+        scratch = np.zeros(8, dtype=np.int64)
+
+        def residual(q):
+            v, _ = self._velocity(n, q, g1, w, scratch)
+            R = q - qn - dt * v
+            sR = scale * R
+            return v, R, _max_abs(sR), _dot(sR, sR)
+
+        return residual
+
     def _solve_energy(self, n, qn, g1, dt, scale, w, v_guess):
         """Newton's method on the incremental potential E (IPC-style): the direction
         from truncated PCG on E's Hessian (always a descent direction), a backtracking
@@ -216,13 +229,7 @@ class ImplicitStepper(PoseStepper):
         the rounding of E (near convergence) a step is accepted if it lowers the
         residual instead.
         """
-        scratch = np.zeros(8, dtype=np.int64)
-
-        def residual(q):
-            v, _ = self._velocity(n, q, g1, w, scratch)
-            R = q - qn - dt * v
-            sR = scale * R
-            return v, R, _max_abs(sR), _dot(sR, sR)
+        residual = self._residual_of(n, qn, g1, dt, scale, w)
 
         def potential(q):
             return self._incremental_potential(n, q, qn, g1, dt, w)
@@ -293,13 +300,7 @@ class ImplicitStepper(PoseStepper):
         backtracking line search on the mean square scaled residual; converged when
         the largest scaled residual is at most ``implicit_tol``.
         """
-        scratch = np.zeros(8, dtype=np.int64)
-
-        def residual(q):
-            v, _ = self._velocity(n, q, g1, w, scratch)
-            R = q - qn - dt * v
-            sR = scale * R
-            return v, R, _max_abs(sR), _dot(sR, sR)
+        residual = self._residual_of(n, qn, g1, dt, scale, w)
 
         q = qn + dt * v_guess
         v, R, r_max, r_sq = residual(q)
