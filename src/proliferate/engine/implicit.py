@@ -12,22 +12,21 @@ contact laws this is the stationary point of the incremental potential
 ``sum |r - r^n|^2 / (2 dt mu_t) + (theta - theta^n)^2 / (2 dt mu_r) + U(q; g')``; it is
 stable for any step.
 
-Solver: Newton's method from the explicit predictor (or q^n, whichever has the smaller
-residual), with the sparse Jacobian ``J = I - dt M dF/dq`` built afresh at every iterate
-(the contact blocks of every touching pair from forward differences of the pair kernel,
-``engine.jacobian``), solved by restarted GMRES right-preconditioned with the
-per-particle 3x3 diagonal blocks (serial sums: the same result for any thread count); a
-backtracking line search on the mean square residual in scaled unknowns (rotations
-times the bounding radius, so that every component is an outline-point displacement).
+Two solvers, both from the explicit predictor (or q^n, whichever is better), both
+converged when every outline point's residual displacement ``|R_x|, |R_y|, r_b |R_theta|``
+is at most ``implicit_tol`` (a length):
 
-Convergence, in physical units: the residual displacement of every outline point
-``|R_x|, |R_y|, r_b |R_theta|`` at most ``implicit_tol`` (a length).  Step size, by
-accuracy: the local error of backward Euler is about ``dt/2 |v(q^{n+1}) - v(q^n)|`` per
-outline point; a step whose largest estimate exceeds ``step_error`` is rejected and
-retried shorter, and the next step is ``dt * clip(0.9 sqrt(step_error / err), 0.2, 2)``
-within ``[dt_min, dt_max]``.  A uniform flow changes no velocity, so it costs no steps.
-A Newton solve that does not converge in ``implicit_max_newton`` iterations rejects the
-step and halves it; below ``dt_min`` the run stops with the documented error.
+- conservative laws (ellipses; rods with the closest-point rule): Newton on the
+  incremental potential (``engine.energy``), its Hessian from forward differences of the
+  pair kernel, symmetrised (``jacobian.potential_hessian``); the Newton step by
+  truncated PCG where that Hessian is positive definite, else with every pair's block
+  projected onto the PSD cone and an Armijo line search on E (E falls at every iterate);
+- rods' ``load_centroid`` rule (not a gradient): Newton on the residual with the sparse
+  Jacobian ``J = I - dt M dF/dq``, GMRES right-preconditioned by its 3x3 diagonal blocks,
+  and a backtracking line search on the mean square scaled residual.
+
+Serial sums throughout: the same result for any thread count.  Step size control, the
+outer loop and the documented stops are ``engine.stepper``'s.
 """
 
 import numpy as np
@@ -241,7 +240,6 @@ class ImplicitStepper(PoseStepper):
             q, E = qn.copy(), E_n
         v, R, r_max, r_sq = residual(q)
         self.trace = [E]
-        mob = None
         for _ in range(self.max_newton):
             if r_max <= self.tol:
                 return q, v, True
@@ -265,10 +263,9 @@ class ImplicitStepper(PoseStepper):
                 if not (slope < 0.0):  # rounding only: preconditioned steepest descent
                     d = -grad * dt * mob
                     slope = _dot(grad, d)
-                qt = self._line_search(q, d, E, slope, r_sq, potential, residual)
+                qt, Et = self._line_search(q, d, E, slope, r_sq, potential, residual)
                 if qt is None:
                     return q, v, False
-                Et = potential(qt)
             vt, Rt, rt_max, rt_sq = residual(qt)
             q, E, v, R, r_max, r_sq = qt, Et, vt, Rt, rt_max, rt_sq
             self.trace.append(E)
@@ -278,18 +275,18 @@ class ImplicitStepper(PoseStepper):
     def _line_search(q, d, E, slope, r_sq, potential, residual):
         """Backtracking (Armijo) on the incremental potential along d; where E's change
         is within its rounding, a step that lowers the residual is taken instead.
-        Returns the new point, or None below a step of 1/1024."""
+        Returns (the new point, its E), or (None, None) below a step of 1/1024."""
         rounding = 1e-12 * abs(E)
         alpha = 1.0
         while alpha >= 1.0 / 1024:
             qt = q + alpha * d
             Et = potential(qt)
             if Et <= E + 1e-4 * alpha * slope:
-                return qt
+                return qt, Et
             if abs(Et - E) <= rounding and residual(qt)[3] < r_sq:
-                return qt
+                return qt, Et
             alpha *= 0.5
-        return None
+        return None, None
 
     def _solve_residual(self, n, qn, g1, dt, scale, w, v_guess):
         """Positions at t + dt for a non-conservative law (rods' load_centroid rule);

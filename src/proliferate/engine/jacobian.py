@@ -168,17 +168,17 @@ def force_jacobian(n, m, grid, x, y, th, w):
 
 
 @jit()
-def system_matrix(n, rows, cols, vals, mob, dt):
-    """CSR of ``J = I - dt diag(mob) K`` (K the COO triplets of dF/dq; duplicates are
-    kept, a matrix-vector product sums them in a fixed order) and the inverses of its
-    3x3 diagonal blocks (per particle: the block-Jacobi preconditioner)."""
+def _csr_with_diagonal(n, rows, cols, vals, diag):
+    """CSR of ``diag(diag) + COO(rows, cols, vals)`` (duplicates kept: a matrix-vector
+    product sums them in a fixed order, the diagonal first) and its 3x3 per-particle
+    diagonal blocks."""
     size = 3 * n
     nnz = vals.shape[0] + size
     counts = np.zeros(size + 1, dtype=np.int64)
     for k in range(vals.shape[0]):
         counts[rows[k] + 1] += 1
     for r in range(size):
-        counts[r + 1] += 1  # the identity
+        counts[r + 1] += 1
     for r in range(size):
         counts[r + 1] += counts[r]
     indptr = counts.copy()
@@ -188,17 +188,27 @@ def system_matrix(n, rows, cols, vals, mob, dt):
     blocks = np.zeros((n, 3, 3))
     for r in range(size):
         indices[fill[r]] = r
-        data[fill[r]] = 1.0
+        data[fill[r]] = diag[r]
         fill[r] += 1
-        blocks[r % n, r // n, r // n] += 1.0
+        blocks[r % n, r // n, r // n] += diag[r]
     for k in range(vals.shape[0]):
         r = rows[k]
-        v = -dt * mob[r] * vals[k]
         indices[fill[r]] = cols[k]
-        data[fill[r]] = v
+        data[fill[r]] = vals[k]
         fill[r] += 1
         if cols[k] % n == r % n:
-            blocks[r % n, r // n, cols[k] // n] += v
+            blocks[r % n, r // n, cols[k] // n] += vals[k]
+    return indptr, indices, data, blocks
+
+
+@jit()
+def system_matrix(n, rows, cols, vals, mob, dt):
+    """CSR of ``J = I - dt diag(mob) K`` (K the COO triplets of dF/dq) and the inverses
+    of its 3x3 diagonal blocks (per particle: the block-Jacobi preconditioner)."""
+    scaled = np.empty(vals.shape[0])
+    for k in range(vals.shape[0]):
+        scaled[k] = -dt * mob[rows[k]] * vals[k]
+    indptr, indices, data, blocks = _csr_with_diagonal(n, rows, cols, scaled, np.ones(3 * n))
     inv = np.empty((n, 3, 3))
     for i in range(n):
         inv[i] = np.linalg.inv(blocks[i])
@@ -414,33 +424,8 @@ def hessian_matrix(n, rows, cols, vals, mob, dt):
     """CSR of the incremental potential's Hessian ``H = diag(1/(dt mob)) + H_U`` (H_U
     symmetric COO triplets from ``potential_hessian``) and its SPD block-Jacobi
     preconditioner (``_spd_block_inverses``)."""
-    size = 3 * n
-    nk = vals.shape[0]
-    nnz = nk + size
-    counts = np.zeros(size + 1, dtype=np.int64)
-    for k in range(nk):
-        counts[rows[k] + 1] += 1
-    for r in range(size):
-        counts[r + 1] += 1
-    for r in range(size):
-        counts[r + 1] += counts[r]
-    indptr = counts.copy()
-    fill = counts[:-1].copy()
-    indices = np.empty(nnz, dtype=np.int64)
-    data = np.empty(nnz)
-    blocks = np.zeros((n, 3, 3))
-    for r in range(size):
-        d = 1.0 / (dt * mob[r])
-        indices[fill[r]] = r
-        data[fill[r]] = d
-        fill[r] += 1
-        blocks[r % n, r // n, r // n] += d
-    for k in range(nk):
-        r = rows[k]
-        c = cols[k]
-        indices[fill[r]] = c
-        data[fill[r]] = vals[k]
-        fill[r] += 1
-        if c % n == r % n:
-            blocks[r % n, r // n, c // n] += vals[k]
+    diag = np.empty(3 * n)
+    for r in range(3 * n):
+        diag[r] = 1.0 / (dt * mob[r])
+    indptr, indices, data, blocks = _csr_with_diagonal(n, rows, cols, vals, diag)
     return indptr, indices, data, _spd_block_inverses(n, blocks, mob, dt)
