@@ -30,11 +30,12 @@ GRID = {
         ("test_yaml_disk", 3.0, "disk", 1.5, dict(disk_radius=6.0)),
     )
 }
-# the other kernel paths: Heun, the paper's closest-point rule, a fixed step, noise
+# the other kernel paths: Heun, both rod contact-point rules, a fixed step, noise
 GRID.update({
     "rod_heun_channel": dict(GRID["rod_channel"], integrator="heun"),
     "ellipse_heun_disk": dict(GRID["ellipse_disk"], integrator="heun"),
     "rod_closest_disk": dict(GRID["rod_disk"], rod_contact_point="closest", division_angle_noise=0.05),
+    "rod_load_centroid_channel": dict(GRID["rod_channel"], rod_contact_point="load_centroid"),
     "ellipse_fixed_walled": dict(GRID["ellipse_walled"], step_control="fixed", dt_fixed=2e-4),
 })
 

@@ -76,6 +76,18 @@ def test_seed_region_outside_the_domain_is_refused():
     assert validate(dict(geometry="disk", disk_radius=6.0, seed_radius=6.0))["seed_radius"] == 6.0
 
 
+def test_contact_smoothing_outside_its_rule_is_a_config_error():
+    """The smoothing is a member of the closest rule's family; load_centroid is its end
+    point 1, so the two keys together are contradictory, and 1 itself is refused."""
+    with pytest.raises(ConfigError, match="'rod_contact_point'/'rod_contact_smoothing': rod_contact_smoothing applies to rod_contact_point = closest"):
+        validate(dict(rod_contact_point="load_centroid", rod_contact_smoothing=0.1))
+    with pytest.raises(ConfigError, match="config key 'rod_contact_smoothing': 1.0 is out of range; it must be <= 0.999"):
+        validate(dict(rod_contact_smoothing=1.0))
+    with pytest.raises(ConfigError, match="config key 'rod_contact_smoothing': -0.1 is out of range"):
+        validate(dict(rod_contact_smoothing=-0.1))
+    assert validate(dict(rod_contact_smoothing=0.1))["rod_contact_smoothing"] == 0.1
+
+
 def test_channel_too_narrow_for_the_cell_list_is_a_config_error():
     with pytest.raises(ConfigError, match="'channel_width': 8 is too narrow; it must be at least 8.57"):
         validate(dict(shape="rod", aspect=4.0, geometry="channel", channel_width=8.0, seed_radius=3.0))

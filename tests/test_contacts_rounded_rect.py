@@ -235,10 +235,11 @@ def test_daughters_of_a_spherocylinder_touch_without_force():
         assert np.hypot(*f) < 1e-12 and abs(t1) < 1e-12
 
 
-def _depth_centroid(r1, r2, normal, reach, samples=6001):
-    """Centroid, along the tangent of ``normal``, of the overlap depth ``reach - gap``
-    between the two frames, by quadrature over lines along the normal (shapely): the
-    load-centroid rule computed without the kernel."""
+def _depth_centroid(r1, r2, normal, level, samples=6001):
+    """Centroid, along the tangent of ``normal``, of the weight ``level - gap`` between
+    the two frames, by quadrature over lines along the normal (shapely): the
+    load-centroid rule (``level = R_c1 + R_c2``) and the smoothed closest rule (``level
+    = d + smoothing (R_c1 + R_c2 - d)``) computed without the kernel."""
     n = np.asarray(normal)
     t = np.array([-n[1], n[0]])
     f1, f2 = frame_geometry(r1), frame_geometry(r2)
@@ -252,16 +253,21 @@ def _depth_centroid(r1, r2, normal, reach, samples=6001):
         if a.is_empty or b.is_empty:
             continue
         gap = (np.asarray(shapely.get_coordinates(a)) @ n).min() - (np.asarray(shapely.get_coordinates(b)) @ n).max()
-        w[k] = max(reach - gap, 0.0)
+        w[k] = max(level - gap, 0.0)
     return float(np.sum(taus * w) / np.sum(w))
 
 
+SMOOTHED_RULES = [("load_centroid", 0.0), ("closest", 0.5), ("closest", 0.05)]
+
+
+@pytest.mark.parametrize("rule,smoothing", SMOOTHED_RULES)
 @pytest.mark.parametrize("kind", ["prolate", "oblate"])
-def test_load_centroid_is_the_centroid_of_the_overlap_depth(kind):
-    """Near-parallel rods side by side: the contact point of the load-centroid rule is
-    the depth centroid of the quadrature above; the signed distance is shapely's frame
-    distance.  Spherocylinder frames are segments, so the two agree to quadrature
-    error; rectangular frames add slivers of width ~ angle * W at the corners."""
+def test_smoothed_rules_put_the_force_at_the_centroid_of_their_weight(kind, rule, smoothing):
+    """Near-parallel rods side by side: the contact point of the load-centroid rule and
+    of the smoothed closest rule is the centroid of their weight by the quadrature
+    above; the signed distance is shapely's frame distance.  Spherocylinder frames are
+    segments, so the two agree to quadrature error; rectangular frames add slivers of
+    width ~ angle * W at the corners."""
     rng = np.random.default_rng(8)
     checked = 0
     for _ in range(20):
@@ -277,14 +283,17 @@ def test_load_centroid_is_the_centroid_of_the_overlap_depth(kind):
         along = rng.uniform(-0.4, 0.4) * hx  # the facing sides overlap over most of their length
         c2 = along * u + (hy1 + hy2 + rng.uniform(0.2, 0.9) * 2 * r1[5]) * v
         r2 = (c2[0], c2[1], r1[2] + tilt) + other[3:]
-        sd, p1, p2 = rounded_rect_contact(r1, r2, rule="load_centroid")
+        sd, p1, p2 = rounded_rect_contact(r1, r2, rule=rule, smoothing=smoothing)
         assert sd == pytest.approx(frame_geometry(r1).distance(frame_geometry(r2)), abs=1e-12)
         reach = r1[5] + r2[5]
         if not 0 < sd < reach:
             continue
         n = rounded_rect_contact_normal(r1, r2)
         t = np.array([-n[1], n[0]])
-        ref = _depth_centroid(r1, r2, n, reach)
+        level = reach if rule == "load_centroid" else sd + smoothing * (reach - sd)
+        ref = _depth_centroid(r1, r2, n, level)
+        closest = rounded_rect_contact(r1, r2, rule="closest")[1] @ t
+        assert abs(ref - closest) > 10 * 2e-4 * r1[3]  # the weight spreads: the rules differ here
         tol = 2e-4 * r1[3] + (0.0 if kind == "prolate" else 4 * abs(tilt) * r1[4])
         assert p1 @ t == pytest.approx(ref, abs=tol) and p2 @ t == pytest.approx(ref, abs=tol)
         checked += 1
@@ -334,3 +343,69 @@ def test_load_centroid_torque_is_continuous_through_parallel():
     assert centroid[1] / centroid[0] == pytest.approx(1e2, rel=1e-3)
     assert centroid[2] / centroid[1] == pytest.approx(10, rel=1e-3)
     assert abs(centroid[2]) < 1e-3 * abs(closest[2])
+
+
+def _side_by_side(phi, offset=0.2, gap=0.97):
+    """Two pressed prolate rods (W = 1, R_c = 1/2, frames of length 3), the second
+    shifted by ``offset`` along the axis and rotated by ``phi``: the facing sides
+    overlap over 3 - offset, at a depth 1 - gap."""
+    return (0.0, 0.0, 0.0, 4.0, 1.0, 0.5), (offset, gap, phi, 4.0, 1.0, 0.5)
+
+
+@pytest.mark.parametrize("smoothing", [0.5, 0.1, 0.01])
+def test_smoothed_closest_torque_has_the_analytic_slope(smoothing):
+    """The weight ``smoothing h - phi tau`` is linear along the overlap stretch of length
+    l, so the contact point moves off its middle by ``-phi l^2 / (6 (2 smoothing h -
+    phi l))``: the torque is continuous through parallel, with slope ``F l^2 / (12
+    smoothing h)`` on the first rod (turning it towards the second; the second feels
+    the opposite, restoring torque), where the unsmoothed rule jumps by about
+    ``F l / 2``."""
+    l, h = 3.0 - 0.2, 1.0 - 0.97
+    phi = 1e-4 * smoothing * h / l  # deep inside the linear stretch
+    f, t_plus, _t2, _c, depth = rod_contact_force(*_side_by_side(phi), 1.0, smoothing=smoothing)
+    t_minus = rod_contact_force(*_side_by_side(-phi), 1.0, smoothing=smoothing)[1]
+    assert depth == pytest.approx(h, abs=2 * phi)  # a rotated end dips by 1.5 |phi|
+    slope = (t_plus - t_minus) / (2 * phi)
+    expected = np.hypot(*f) * l**2 / (12 * smoothing * h)
+    # the other first-order terms: the normal and the tangent tilt by up to phi, with
+    # lever arms below W = 1 (the contact sits W/2 off rod 1's axis): relative size
+    # up to 2 W / (l^2 / (12 smoothing h))
+    assert slope == pytest.approx(expected, rel=1e-3 + 24 * smoothing * h / l**2)
+    jump = rod_contact_force(*_side_by_side(phi), 1.0)[1] - rod_contact_force(*_side_by_side(-phi), 1.0)[1]
+    assert abs(jump) > 0.3 * np.hypot(*f) * l  # what the smoothing removes
+
+
+def test_smoothing_recovers_the_closest_points_and_the_load_centroid():
+    """The family's two ends: as ``smoothing -> 0`` a tilted pair's contact point goes
+    to the unsmoothed closest point (the weight's stretch shrinks like ``smoothing``);
+    as ``smoothing -> 1`` it goes to the load centroid."""
+    r1, r2 = _side_by_side(0.003)
+    closest = rounded_rect_contact(r1, r2, rule="closest")[1]
+    moves = [np.hypot(*(rounded_rect_contact(r1, r2, smoothing=k)[1] - closest)) for k in (1e-2, 1e-3, 1e-4)]
+    assert moves[0] > 1e-4 and moves[1] / moves[0] == pytest.approx(0.1, rel=0.02)
+    assert moves[2] / moves[1] == pytest.approx(0.1, rel=0.02)
+    centroid = rounded_rect_contact(r1, r2, rule="load_centroid")[1]
+    near = rounded_rect_contact(r1, r2, smoothing=0.999)[1]
+    assert 0 < np.hypot(*(near - centroid)) < 1e-3 * np.hypot(*(closest - centroid))
+
+
+def test_smoothed_closest_rule_is_invariant_and_obeys_newton():
+    """Near-parallel pressed pairs (where the smoothing acts): swapping the pair,
+    translating and rotating the scene leave the contact unchanged; the forces are equal
+    and opposite and the torques balance about the origin."""
+    rng = np.random.default_rng(12)
+    cross = lambda a, b: a[0] * b[1] - a[1] * b[0]
+    for _ in range(40):
+        r1, r2 = _side_by_side(rng.uniform(-0.02, 0.02), offset=rng.uniform(-1, 1), gap=rng.uniform(0.9, 0.99))
+        k = rng.uniform(0.01, 0.9)
+        f, t1, t2, c, h = rod_contact_force(r1, r2, 50.0, smoothing=k)
+        g, s2, s1, c2, _h = rod_contact_force(r2, r1, 50.0, smoothing=k)
+        assert np.allclose(f, -g, atol=1e-10) and np.allclose(c, c2, atol=1e-9)
+        assert t1 == pytest.approx(s1, abs=1e-9) and t2 == pytest.approx(s2, abs=1e-9)
+        assert abs(t1 + t2 + cross(r1[:2], f) + cross(r2[:2], -f)) < 1e-9
+        shift, phi = rng.uniform(-1e2, 1e2, 2), rng.uniform(0, 2 * np.pi)
+        Rm = np.array([[np.cos(phi), -np.sin(phi)], [np.sin(phi), np.cos(phi)]])
+        move = lambda r: tuple(Rm @ r[:2] + shift) + (r[2] + phi,) + r[3:]
+        fm, tm1, tm2, cm, hm = rod_contact_force(move(r1), move(r2), 50.0, smoothing=k)
+        assert np.allclose(fm, Rm @ f, atol=1e-8) and np.allclose(cm, Rm @ c + shift, atol=1e-8)
+        assert tm1 == pytest.approx(t1, abs=1e-8) and hm == pytest.approx(h, abs=1e-10)

@@ -49,7 +49,7 @@ def _run_rods(x, y, c, s, hx, hy, rc, stiffness):
     for k in range(n):
         fx, fy, t1, t2, cx, cy, h = rod_pair_force(
             x[0, k], y[0, k], c[0, k], s[0, k], hx[0, k], hy[0, k], rc,
-            x[1, k], y[1, k], c[1, k], s[1, k], hx[1, k], hy[1, k], rc, stiffness, True,
+            x[1, k], y[1, k], c[1, k], s[1, k], hx[1, k], hy[1, k], rc, stiffness, 1.0,
         )
         acc += fx + t1
     return acc

@@ -12,6 +12,7 @@ import os
 import yaml
 
 from . import domains, shapes
+from .contacts.rounded_rect import contact_smoothing
 from .param import ConfigError, Param
 
 P = Param
@@ -139,6 +140,10 @@ def validate(cfg):
         raise ConfigError("config keys 'growth_rate_min'/'growth_rate_max': the minimum exceeds the maximum")
     if out["dt_max"] < out["dt_min"]:
         raise ConfigError("config keys 'dt_min'/'dt_max': dt_min exceeds dt_max")
+    try:
+        contact_smoothing(out["rod_contact_point"], out["rod_contact_smoothing"])
+    except ValueError as err:
+        raise ConfigError(f"config keys 'rod_contact_point'/'rod_contact_smoothing': {err}") from None
     _check_domain(out)
     return out
 

@@ -19,7 +19,7 @@ def contact_model(shape, a_d):
     unit stiffness and friction, the force at the load centroid (the kind of a pair
     does not depend on either)."""
     model, _grid = build(validate(dict(shape=shape, aspect=float(a_d), geometry="colony")))
-    return model._replace(stiffness=1.0, friction=1.0, centroid=True)
+    return model._replace(stiffness=1.0, friction=1.0, smoothing=1.0)
 
 
 def frame_contacts(x, y, theta, length, shape, a_d, period_x=None):

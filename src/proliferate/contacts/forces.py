@@ -14,7 +14,8 @@ Rods (Hertz)::
 applied at the midpoint of the two frame contact points.  Where along near-parallel
 facing sides those points sit is the contact-point rule: ``closest`` (default, the
 paper's) the closest points (midpoint for exactly parallel sides), ``load_centroid``
-(ours) the centroid of the overlap depth; see ``rounded_rect.frame_contact``.
+(ours) the centroid of the overlap depth, or the closest points smoothed at a fraction of
+the depth (``rod_contact_smoothing``); see ``rounded_rect.frame_contact``.
 
 Ellipses (chord law): for each chord from an outline point where ellipse 1 enters
 ellipse 2 to the next point where it leaves (counter-clockwise along ellipse 1), a force
@@ -42,20 +43,20 @@ from .ellipse import (
     solve_in_first_frame,
     swapped_kind,
 )
-from .rounded_rect import contact_reach, frame_contact, frame_half_extents, frames_apart
+from .rounded_rect import contact_smoothing, frame_contact, frame_half_extents, frames_apart
 
 
 @jit()
-def rod_pair_force(x1, y1, c1, s1, hx1, hy1, rc1, x2, y2, c2, s2, hx2, hy2, rc2, stiffness, centroid):
+def rod_pair_force(x1, y1, c1, s1, hx1, hy1, rc1, x2, y2, c2, s2, hx2, hy2, rc2, stiffness, smoothing):
     """Hertzian repulsion between two rounded rectangles given by their inner frames.
 
-    The magnitude and direction follow from the closest points; ``centroid`` selects
-    where the force acts along near-parallel facing sides (see ``frame_contact``)."""
+    The magnitude and direction follow from the closest points; ``smoothing`` selects
+    where the force acts along near-parallel facing sides (0 the closest points, 1 the
+    load centroid; see ``frame_contact``)."""
     if frames_apart(x1, y1, c1, s1, hx1, hy1, x2, y2, c2, s2, hx2, hy2, rc1 + rc2):
         return 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
-    reach = rc1 + rc2 if centroid else 0.0
     sd, p1x, p1y, p2x, p2y, nx, ny = frame_contact(
-        x1, y1, c1, s1, hx1, hy1, x2, y2, c2, s2, hx2, hy2, reach
+        x1, y1, c1, s1, hx1, hy1, x2, y2, c2, s2, hx2, hy2, rc1 + rc2, smoothing
     )
     h = rc1 + rc2 - sd
     if h <= 0.0:
@@ -145,8 +146,9 @@ def _ellipse_pair_force(x1, y1, c1, s1, a1, b1, x2, y2, c2, s2, a2, b2, stiffnes
     return fx, fy, tau1, tau2, x1 + mxs / nchords, y1 + mys / nchords, total, kind, n
 
 
-def rod_contact_force(r1, r2, stiffness, rule="closest"):
-    """Force on rod 1 from rod 2, ``r = (x, y, theta, length, width, corner_radius)``.
+def rod_contact_force(r1, r2, stiffness, rule="closest", smoothing=0.0):
+    """Force on rod 1 from rod 2, ``r = (x, y, theta, length, width, corner_radius)``;
+    ``rule`` and ``smoothing`` as ``rod_contact_point`` and ``rod_contact_smoothing``.
 
     Returns ``(force (2,), torque1, torque2, contact_point (2,), overlap)``.
     """
@@ -157,7 +159,7 @@ def rod_contact_force(r1, r2, stiffness, rule="closest"):
     fx, fy, ta, tb, cx, cy, h = rod_pair_force(
         x1, y1, np.cos(t1), np.sin(t1), hx1, hy1, R1,
         x2, y2, np.cos(t2), np.sin(t2), hx2, hy2, R2, float(stiffness),
-        contact_reach(rule, R1, R2) > 0.0,
+        contact_smoothing(rule, smoothing),
     )
     return np.array([fx, fy]), ta, tb, np.array([cx, cy]), h
 

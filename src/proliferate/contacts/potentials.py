@@ -55,7 +55,7 @@ def rod_pair_energy(x1, y1, c1, s1, hx1, hy1, rc1, x2, y2, c2, s2, hx2, hy2, rc2
     """Hertz potential of two rounded rectangles given by their inner frames."""
     if frames_apart(x1, y1, c1, s1, hx1, hy1, x2, y2, c2, s2, hx2, hy2, rc1 + rc2):
         return 0.0
-    sd, _p1x, _p1y, _p2x, _p2y, _nx, _ny = frame_contact(x1, y1, c1, s1, hx1, hy1, x2, y2, c2, s2, hx2, hy2, 0.0)
+    sd, _p1x, _p1y, _p2x, _p2y, _nx, _ny = frame_contact(x1, y1, c1, s1, hx1, hy1, x2, y2, c2, s2, hx2, hy2, 0.0, 0.0)
     return hertz_energy(stiffness, rc1 * rc2 / (rc1 + rc2), rc1 + rc2 - sd)
 
 

@@ -191,17 +191,25 @@ def _edge_at(ex, ey, ux, uy, h, tc, ut, tau):
 
 
 @jit()
-def _along_facing_sides(hx1, hy1, dx, dy, c, s, hx2, hy2, nx, ny, ax, ay, bx, by, d, reach, tol):
+def _along_facing_sides(hx1, hy1, dx, dy, c, s, hx2, hy2, nx, ny, ax, ay, bx, by, d, reach, smoothing, tol):
     """Contact points on the facing sides of two disjoint frames (frame-1 coordinates).
 
     Along the tangent ``t`` of the contact normal ``n`` the gap between the facing sides
-    is linear.  With ``reach > 0`` the contact sits at the centroid of the overlap depth
-    ``reach - gap`` over the stretch where it is positive: the midpoint for parallel
-    sides, the closest points for a clear point contact, and continuous in between, so a
-    near-parallel pair gets a torque proportional to its angle instead of one that flips
-    sign with it.  With ``reach <= 0`` it is the midpoint of the stretch where the gap is
-    within ``tol`` of its minimum (the plain closest-point rule).  ``(ax, ay)``, ``(bx, by)``
-    are the closest points, the fallback.
+    is linear.  The contact sits at the centroid of the weight ``level - gap`` over the
+    stretch where it is positive, ``level = d + smoothing (reach - d)``: the gap may
+    exceed the smallest one ``d`` by the fraction ``smoothing`` of the contact's depth
+    ``h = reach - d`` (``reach = R_c1 + R_c2``).
+
+    - ``smoothing >= 1``: ``level = reach``, the centroid of the overlap depth (the
+      ``load_centroid`` rule);
+    - ``0 < smoothing < 1``: the paper's closest-point rule smoothed at the scale
+      ``smoothing h``; a near-parallel pair whose gap varies by less than that along the
+      sides gets a torque proportional to its angle instead of one that flips sign with
+      it, and the closest points are recovered as ``smoothing -> 0``;
+    - ``smoothing <= 0``: the midpoint of the stretch where the gap is within ``tol`` of
+      its minimum (the plain closest-point rule).
+
+    ``(ax, ay)``, ``(bx, by)`` are the closest points, the fallback.
     """
     tx = -ny
     ty = nx
@@ -221,8 +229,13 @@ def _along_facing_sides(hx1, hy1, dx, dy, c, s, hx2, hy2, nx, ny, ax, ay, bx, by
     p1x, p1y = _edge_at(e1x, e1y, u1x, u1y, h1, tc1, ut1, hi)
     p2x, p2y = _edge_at(e2x, e2y, u2x, u2y, h2, tc2, ut2, hi)
     ghi = (p1x - p2x) * nx + (p1y - p2y) * ny
-    level = reach if reach > 0.0 else d + tol
-    wlo = level - glo  # weights: overlap depth (centroid rule) or membership (closest rule)
+    if smoothing >= 1.0:
+        level = reach
+    elif smoothing > 0.0:
+        level = d + smoothing * (reach - d)
+    else:
+        level = d + tol
+    wlo = level - glo  # weights: depth above level (smoothed rules) or membership (closest)
     whi = level - ghi
     if wlo <= 0.0 and whi <= 0.0:
         return ax, ay, bx, by
@@ -233,7 +246,7 @@ def _along_facing_sides(hx1, hy1, dx, dy, c, s, hx2, hy2, nx, ny, ax, ay, bx, by
     elif whi < 0.0:
         hi = hi - (hi - lo) * (-whi) / (wlo - whi)
         whi = 0.0
-    if reach > 0.0:
+    if smoothing > 0.0:
         tau = lo + (hi - lo) * (wlo + 2.0 * whi) / (3.0 * (wlo + whi))  # trapezoid centroid
     else:
         tau = 0.5 * (lo + hi)
@@ -243,16 +256,17 @@ def _along_facing_sides(hx1, hy1, dx, dy, c, s, hx2, hy2, nx, ny, ax, ay, bx, by
 
 
 @jit()
-def frame_contact(x1, y1, c1, s1, hx1, hy1, x2, y2, c2, s2, hx2, hy2, reach):
+def frame_contact(x1, y1, c1, s1, hx1, hy1, x2, y2, c2, s2, hx2, hy2, reach, smoothing):
     """Contact between two inner frames.
 
     Frame i: centre ``(xi, yi)``, axis ``(ci, si) = (cos theta_i, sin theta_i)``,
     half-extents ``hxi`` along the axis and ``hyi`` across it (either may be zero).
 
-    ``reach`` is the sum of the two outline radii (``R_c1 + R_c2``): for disjoint frames
-    the contact points sit at the centroid of the overlap depth ``reach - gap`` along the
-    facing sides (see :func:`_along_facing_sides`); ``reach <= 0`` selects the plain
-    closest points (midpoint of the overlap interval for parallel flat sides).
+    ``reach`` is the sum of the two outline radii (``R_c1 + R_c2``) and ``smoothing`` the
+    contact-point rule along near-parallel facing sides of disjoint frames (see
+    :func:`_along_facing_sides`): 0 the plain closest points (midpoint of the overlap
+    interval for parallel flat sides), 1 the centroid of the overlap depth, in between
+    the closest points smoothed at that fraction of the depth.
 
     Returns ``(signed_distance, p1x, p1y, p2x, p2y, nx, ny)`` in world coordinates.
     """
@@ -304,7 +318,7 @@ def frame_contact(x1, y1, c1, s1, hx1, hy1, x2, y2, c2, s2, hx2, hy2, reach):
             else:
                 nlx, nly = _sgn(dvb) * s, -_sgn(dvb) * c
         p1x, p1y, p2x, p2y = _along_facing_sides(
-            hx1, hy1, dx, dy, c, s, hx2, hy2, nlx, nly, ax, ay, bx, by, d, reach, TIE_TOLERANCE * scale
+            hx1, hy1, dx, dy, c, s, hx2, hy2, nlx, nly, ax, ay, bx, by, d, reach, smoothing, TIE_TOLERANCE * scale
         )
         sd = d
 
@@ -326,40 +340,55 @@ def frame_half_extents(length, width, corner_radius):
 CONTACT_POINT_RULES = ("closest", "load_centroid")
 
 
-def rounded_rect_contact(r1, r2, rule="closest"):
+def rounded_rect_contact(r1, r2, rule="closest", smoothing=0.0):
     """Contact of two rounded rectangles ``r = (cx, cy, theta, L, W, R_c)``.
 
     Returns ``(signed_distance, p1, p2)``: the distance between the inner frames (minus
     the penetration depth when they intersect) and the contact points on frame 1 and
     frame 2 that the force uses.  ``p1 - p2`` is parallel to the normal (from 2 to 1,
-    :func:`rounded_rect_contact_normal`); with ``rule="closest"`` (or whenever the
-    contact is a clear point contact) ``p1 - p2 = signed_distance * normal``.
+    :func:`rounded_rect_contact_normal`); with ``rule="closest"`` and no smoothing (or
+    whenever the contact is a clear point contact) ``p1 - p2 = signed_distance * normal``.
     ``rule="load_centroid"`` places the points at the centroid of the overlap depth along
-    near-parallel facing sides (the midpoint for exactly parallel ones).
+    near-parallel facing sides (the midpoint for exactly parallel ones); ``smoothing``
+    smooths the closest-point rule (see :func:`contact_smoothing`).
     """
-    sd, p1x, p1y, p2x, p2y, _, _ = _contact_tuple(r1, r2, rule)
+    sd, p1x, p1y, p2x, p2y, _, _ = _contact_tuple(r1, r2, rule, smoothing)
     return sd, np.array([p1x, p1y]), np.array([p2x, p2y])
 
 
 def rounded_rect_contact_normal(r1, r2):
     """Unit normal from frame 2 to frame 1 (direction of the force on 1)."""
-    out = _contact_tuple(r1, r2, "closest")
+    out = _contact_tuple(r1, r2, "closest", 0.0)
     return np.array([out[5], out[6]])
 
 
-def contact_reach(rule, rc1, rc2):
-    """The ``reach`` argument of :func:`frame_contact` for a contact-point rule."""
+def contact_smoothing(rule, smoothing=0.0):
+    """The ``smoothing`` argument of :func:`frame_contact` for a contact-point rule.
+
+    ``closest`` with ``smoothing`` in [0, 1): the closest points (0, the paper's rule) or
+    the centroid of the part of the contact within ``smoothing`` times its depth of the
+    smallest gap; ``load_centroid`` is the member ``smoothing = 1`` of that family and
+    takes no extra smoothing."""
     if rule not in CONTACT_POINT_RULES:
         raise ValueError(f"contact point rule {rule!r}; allowed: {', '.join(CONTACT_POINT_RULES)}")
-    return rc1 + rc2 if rule == "load_centroid" else 0.0
+    smoothing = float(smoothing)
+    if rule == "load_centroid":
+        if smoothing != 0.0:
+            raise ValueError("rod_contact_smoothing applies to rod_contact_point = closest; "
+                             "load_centroid is its member smoothing = 1 (set rod_contact_smoothing: 0)")
+        return 1.0
+    if not 0.0 <= smoothing < 1.0:
+        raise ValueError(f"rod_contact_smoothing = {smoothing!r}: allowed values are 0 <= smoothing < 1 "
+                         "(0: the paper's closest points; 1 would be rod_contact_point = load_centroid)")
+    return smoothing
 
 
-def _contact_tuple(r1, r2, rule):
+def _contact_tuple(r1, r2, rule, smoothing):
     x1, y1, t1, L1, W1, R1 = (float(v) for v in r1)
     x2, y2, t2, L2, W2, R2 = (float(v) for v in r2)
     hx1, hy1 = frame_half_extents(L1, W1, R1)
     hx2, hy2 = frame_half_extents(L2, W2, R2)
     return frame_contact(
         x1, y1, np.cos(t1), np.sin(t1), hx1, hy1, x2, y2, np.cos(t2), np.sin(t2), hx2, hy2,
-        contact_reach(rule, R1, R2),
+        R1 + R2, contact_smoothing(rule, smoothing),
     )

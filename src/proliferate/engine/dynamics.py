@@ -69,7 +69,7 @@ def particle_bodies(n, m, g, th, w):
 
 
 @jit(parallel=True)
-def _pair_kernel(n, shape, rc, stiffness, centroid, x, y, c, s, hx, hy, first, pj, pdx):
+def _pair_kernel(n, shape, rc, stiffness, smoothing, x, y, c, s, hx, hy, first, pj, pdx):
     npairs = first[n]
     out = np.zeros((npairs, 8))
     kind = np.zeros(npairs, dtype=np.int8)
@@ -86,7 +86,7 @@ def _pair_kernel(n, shape, rc, stiffness, centroid, x, y, c, s, hx, hy, first, p
                 xj = x[j] + pdx[q]
                 fx, fy, ti, tj, cx, cy, h, k = shape_kernels.pair(
                     shape, x[i], y[i], c[i], s[i], hx[i], hy[i],
-                    xj, y[j], c[j], s[j], hx[j], hy[j], rc, stiffness, centroid, roots, entering,
+                    xj, y[j], c[j], s[j], hx[j], hy[j], rc, stiffness, smoothing, roots, entering,
                 )
                 kind[q] = k
                 if k != PAIR_NONE:
@@ -106,7 +106,7 @@ def _pair_kernel(n, shape, rc, stiffness, centroid, x, y, c, s, hx, hy, first, p
 def pair_forces(n, m, x, y, w, first, pj, pdx):
     """Force of every candidate pair into its own row: (fx, fy, tau_i, tau_j, lever_i,
     lever_j); its kind (``shapes.PAIR_*``) and contact measure."""
-    return _pair_kernel(n, m.shape, m.rc, m.stiffness, m.centroid, x, y, w.c, w.s, w.hx, w.hy, first, pj, pdx)
+    return _pair_kernel(n, m.shape, m.rc, m.stiffness, m.smoothing, x, y, w.c, w.s, w.hx, w.hy, first, pj, pdx)
 
 
 @jit()

@@ -16,12 +16,12 @@ Two solvers, both from the explicit predictor (or q^n, whichever is better), bot
 converged when every outline point's residual displacement ``|R_x|, |R_y|, r_b |R_theta|``
 is at most ``implicit_tol`` (a length):
 
-- conservative laws (ellipses; rods with the closest-point rule): Newton on the
+- conservative laws (ellipses; rods with the unsmoothed closest-point rule): Newton on the
   incremental potential (``engine.energy``), its Hessian from forward differences of the
   pair kernel, symmetrised (``jacobian.potential_hessian``); the Newton step by
   truncated PCG where that Hessian is positive definite, else with every pair's block
   projected onto the PSD cone and an Armijo line search on E (E falls at every iterate);
-- rods' ``load_centroid`` rule (not a gradient): Newton on the residual with the sparse
+- rods' ``load_centroid`` rule and the smoothed closest rule (not gradients): Newton on the residual with the sparse
   Jacobian ``J = I - dt M dF/dq``, GMRES right-preconditioned by its 3x3 diagonal blocks,
   and a backtracking line search on the mean square scaled residual.
 
@@ -151,8 +151,8 @@ class ImplicitStepper(PoseStepper):
         self.tol = float(cfg["implicit_tol"])
         self.max_newton = int(cfg["implicit_max_newton"])
         # the incremental potential is a merit function only for conservative laws
-        # (ellipses always; rods with the closest-point rule)
-        self.conservative = self.model.shape != rod_shape.CODE or not self.model.centroid
+        # (ellipses always; rods with the unsmoothed closest-point rule)
+        self.conservative = self.model.shape != rod_shape.CODE or self.model.smoothing == 0.0
         self.energy_evaluations = 0
         self.jacobians = 0
         self.trace = []  # incremental potential of each Newton iterate of the last solve
@@ -289,7 +289,7 @@ class ImplicitStepper(PoseStepper):
         return None, None
 
     def _solve_residual(self, n, qn, g1, dt, scale, w, v_guess):
-        """Positions at t + dt for a non-conservative law (rods' load_centroid rule);
+        """Positions at t + dt for a non-conservative law (rods' smoothed rules);
         returns (q, v(q), converged).
 
         Newton with the sparse Jacobian at every iterate, from the explicit predictor

@@ -29,7 +29,7 @@ def _nudged(dof, h, x, y, c, s, theta):
 
 
 @jit(parallel=True)
-def _pair_blocks(n, shape, rc, stiffness, centroid, x, y, th, c, s, hx, hy, first, pj, pdx, h_pos, h_ang):
+def _pair_blocks(n, shape, rc, stiffness, smoothing, x, y, th, c, s, hx, hy, first, pj, pdx, h_pos, h_ang):
     """Per candidate pair: d(fx, fy, tau_i, tau_j)/d(pose of i, then of j); kind."""
     npairs = first[n]
     out = np.zeros((npairs, 2, 3, 4))
@@ -46,7 +46,7 @@ def _pair_blocks(n, shape, rc, stiffness, centroid, x, y, th, c, s, hx, hy, firs
                 xj = x[j] + pdx[q]
                 f0x, f0y, t0i, t0j, _cx, _cy, _h, k = shape_kernels.pair(
                     shape, x[i], y[i], c[i], s[i], hx[i], hy[i],
-                    xj, y[j], c[j], s[j], hx[j], hy[j], rc, stiffness, centroid, roots, entering,
+                    xj, y[j], c[j], s[j], hx[j], hy[j], rc, stiffness, smoothing, roots, entering,
                 )
                 kind[q] = k
                 if k == PAIR_NONE:
@@ -62,7 +62,7 @@ def _pair_blocks(n, shape, rc, stiffness, centroid, x, y, th, c, s, hx, hy, firs
                             xj_, yj_, cj_, sj_ = _nudged(dof, h, xj_, yj_, cj_, sj_, th[j])
                         fx, fy, ti, tj, _cx, _cy, _h, _k = shape_kernels.pair(
                             shape, xi_, yi_, ci_, si_, hx[i], hy[i],
-                            xj_, yj_, cj_, sj_, hx[j], hy[j], rc, stiffness, centroid, roots, entering,
+                            xj_, yj_, cj_, sj_, hx[j], hy[j], rc, stiffness, smoothing, roots, entering,
                         )
                         out[q, side, dof, 0] = (fx - f0x) / h
                         out[q, side, dof, 1] = (fy - f0y) / h
@@ -161,7 +161,7 @@ def force_jacobian(n, m, grid, x, y, th, w):
     first, pj, pdx = candidate_pairs(n, x, y, w.rb, x0, y0, cell, nx, ny, grid.period)
     h_pos = 1e-7 * m.width
     h_ang = 1e-7
-    blocks, kind = _pair_blocks(n, m.shape, m.rc, m.stiffness, m.centroid, x, y, th, w.c, w.s, w.hx, w.hy,
+    blocks, kind = _pair_blocks(n, m.shape, m.rc, m.stiffness, m.smoothing, x, y, th, w.c, w.s, w.hx, w.hy,
                                 first, pj, pdx, h_pos, h_ang)
     wall_blocks, has_wall = _wall_blocks(n, m, x, y, th, w.hx, w.hy, h_pos, h_ang)
     return _assemble(n, first, pj, blocks, kind, wall_blocks, has_wall)
@@ -411,7 +411,7 @@ def potential_hessian(n, m, grid, x, y, th, w):
     first, pj, pdx = candidate_pairs(n, x, y, w.rb, x0, y0, cell, nx, ny, grid.period)
     h_pos = 1e-7 * m.width
     h_ang = 1e-7
-    blocks, kind = _pair_blocks(n, m.shape, m.rc, m.stiffness, m.centroid, x, y, th, w.c, w.s, w.hx, w.hy,
+    blocks, kind = _pair_blocks(n, m.shape, m.rc, m.stiffness, m.smoothing, x, y, th, w.c, w.s, w.hx, w.hy,
                                 first, pj, pdx, h_pos, h_ang)
     h_true, h_proj = _pair_hessians(n, first, pj, blocks, kind, w.rb)
     wall_blocks, has_wall = _wall_blocks(n, m, x, y, th, w.hx, w.hy, h_pos, h_ang)

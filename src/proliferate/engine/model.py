@@ -11,6 +11,7 @@ from collections import namedtuple
 import numpy as np
 
 from .._numba import jit
+from ..contacts.rounded_rect import contact_smoothing
 from ..domains import domain
 from ..shapes import shape as shape_of
 from ..stiffness import effective_stiffness
@@ -21,7 +22,7 @@ INTEGRATORS = {"euler": EULER, "heun": HEUN, "implicit": IMPLICIT, "rkc": RKC}
 Model = namedtuple("Model", (
     "shape",         # Shape.code
     "a_d", "width", "rc", "stiffness", "friction",
-    "centroid",      # rods: force at the load centroid (True) or the closest points
+    "smoothing",     # rods: contact point rule, 0 closest points ... 1 load centroid
     "deep_counter",  # which counter a deep contact of this shape increments
     "integrator", "adaptive", "dx_max", "dt_min", "dt_max", "dt_fixed",
     "seed", "g_min", "g_max", "noise",
@@ -73,7 +74,7 @@ def build(cfg):
     period = float(dom.period_x or 0.0)
     model = Model(
         shape=int(sh.code), a_d=a_d, width=W, rc=rc, stiffness=effective_stiffness(cfg),
-        friction=float(cfg["friction"]), centroid=cfg["rod_contact_point"] == "load_centroid",
+        friction=float(cfg["friction"]), smoothing=contact_smoothing(cfg["rod_contact_point"], cfg["rod_contact_smoothing"]),
         deep_counter=int(COUNTERS.index(sh.deep_counter)),
         integrator=int(INTEGRATORS[cfg["integrator"]]), adaptive=cfg["step_control"] == "adaptive",
         dx_max=float(cfg["dx_max"]), dt_min=float(cfg["dt_min"]), dt_max=float(cfg["dt_max"]),

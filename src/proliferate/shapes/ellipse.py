@@ -42,7 +42,7 @@ def body(length, width, rc):
 
 
 @jit()
-def pair(x1, y1, c1, s1, a1, b1, x2, y2, c2, s2, a2, b2, rc, stiffness, centroid, roots, entering):
+def pair(x1, y1, c1, s1, a1, b1, x2, y2, c2, s2, a2, b2, rc, stiffness, smoothing, roots, entering):
     """Chord-law contact of two ellipses: (fx, fy, tau1, tau2, cx, cy, total chord,
     kind); deep when one is contained in the other."""
     fx, fy, t1, t2, cx, cy, h, ek, npts = ellipse_pair_force(

@@ -15,12 +15,12 @@ def body(shape, length, width, rc):
 
 
 @jit(inline="always")
-def pair(shape, x1, y1, c1, s1, hx1, hy1, x2, y2, c2, s2, hx2, hy2, rc, stiffness, centroid, roots, entering):
+def pair(shape, x1, y1, c1, s1, hx1, hy1, x2, y2, c2, s2, hx2, hy2, rc, stiffness, smoothing, roots, entering):
     """(fx, fy, tau1, tau2, cx, cy, measure, kind) of one pair; ``roots``/``entering``
     are scratch (6,)."""
     if shape == rod.CODE:
-        return rod.pair(x1, y1, c1, s1, hx1, hy1, x2, y2, c2, s2, hx2, hy2, rc, stiffness, centroid, roots, entering)
-    return ellipse.pair(x1, y1, c1, s1, hx1, hy1, x2, y2, c2, s2, hx2, hy2, rc, stiffness, centroid, roots, entering)
+        return rod.pair(x1, y1, c1, s1, hx1, hy1, x2, y2, c2, s2, hx2, hy2, rc, stiffness, smoothing, roots, entering)
+    return ellipse.pair(x1, y1, c1, s1, hx1, hy1, x2, y2, c2, s2, hx2, hy2, rc, stiffness, smoothing, roots, entering)
 
 
 @jit(inline="always")

@@ -19,6 +19,7 @@ CODE = 0
 PARAMETERS = {
     "rod_stiffness": P(1.7e5, float, "Hertz prefactor Y of the rod contact law (median overlap <= 2% W at the centre of the default channel, docs/model.md)", minimum=0.0, exclusive_minimum=True, ours=True),
     "rod_contact_point": P("closest", str, "where a rod contact force acts along near-parallel sides: the closest points of the inner frames (the paper's rule; midpoint only if exactly parallel), or the centroid of the overlap depth (cheaper explicitly, changes the ordered rods' stresses: docs/model.md)", choices=("closest", "load_centroid"), ours=True),
+    "rod_contact_smoothing": P(0.0, float, "closest rule only: the force acts at the centroid of the part of a contact whose gap is within this fraction of its depth of the smallest gap (0: the paper's closest points; a near-parallel pair's torque then turns continuous at that scale; 1 would be load_centroid; docs/model.md)", minimum=0.0, maximum=0.999, ours=True),
     "max_overlap": P(0.5, float, "stop if a rod contact's overlap 2R_c - |delta| exceeds this fraction of W", minimum=0.0, exclusive_minimum=True),
 }
 
@@ -59,11 +60,11 @@ def body(length, width, rc):
 
 
 @jit()
-def pair(x1, y1, c1, s1, hx1, hy1, x2, y2, c2, s2, hx2, hy2, rc, stiffness, centroid, roots, entering):
+def pair(x1, y1, c1, s1, hx1, hy1, x2, y2, c2, s2, hx2, hy2, rc, stiffness, smoothing, roots, entering):
     """Hertz contact of two rods of corner radius rc: (fx, fy, tau1, tau2, cx, cy,
     overlap depth, kind); deep when the inner frames interpenetrate."""
     fx, fy, t1, t2, cx, cy, h = rod_pair_force(
-        x1, y1, c1, s1, hx1, hy1, rc, x2, y2, c2, s2, hx2, hy2, rc, stiffness, centroid,
+        x1, y1, c1, s1, hx1, hy1, rc, x2, y2, c2, s2, hx2, hy2, rc, stiffness, smoothing,
     )
     kind = PAIR_NONE
     if h > 0.0:
