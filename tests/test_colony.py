@@ -91,3 +91,32 @@ def test_a_colony_is_analysed_radially_over_its_own_extent(colony_run):
     assert float(ds["r"].max()) <= 0.6 * R + 0.5 and np.isfinite(float(ds["xi_global"]))
     ps = packing.study(colony_run, t_min=4.0, box=2.0)  # boxes inside the colony's radius
     assert ps.attrs["n_boxes"] > 0
+
+
+def test_bench_colony_times_each_size_from_one_cell(tmp_path, capsys):
+    """The benchmark users compare with CellModeller: one founder, the first slice at
+    which each size is reached, a trace that only grows, the same colony for a variant
+    that changes nothing, and a chart; a malformed variant names what it expects."""
+    import json
+
+    from proliferate.bench_colony import grow, colony_config
+    from proliferate.cli import main
+
+    out, png = tmp_path / "colony.json", tmp_path / "colony.png"
+    assert main(["bench-colony", "--sizes", "4", "16", "--threads", "1", "--variant", "",
+                 "--variant", "rod_contact_point=closest", "--out", str(out), "--chart", str(png)]) == 0
+    res = json.loads(out.read_text())
+    a, b = res["variants"]
+    assert a["trace"][0]["n"] == 1 and not a["stopped"]
+    for v in (a, b):
+        n = [p["n"] for p in v["trace"]]
+        assert n == sorted(n) and n[-1] >= 16
+        assert v["reached"]["4"]["n"] >= 4 and v["reached"]["16"]["t"] > v["reached"]["4"]["t"]
+    assert [p["n"] for p in a["trace"]] == [p["n"] for p in b["trace"]]  # closest is the default
+    assert png.stat().st_size > 1000
+    assert "16 cells" in capsys.readouterr().out
+    assert main(["bench-colony", "--variant", "integrator"]) == 2
+    assert "bench-colony --variant expects key=value" in capsys.readouterr().err
+    # a wall limit stops a variant and says so
+    res = grow(colony_config(4.0, {}, 64, 1), [64], wall_limit=0.0)
+    assert res["stopped"].startswith("wall limit 0 s reached")

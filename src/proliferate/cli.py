@@ -49,6 +49,12 @@ def _bench_contacts(args):
     return 0
 
 
+def _bench_colony(args):
+    from .bench_colony import main as bench_colony
+
+    return bench_colony(args)
+
+
 def _bench_analysis(args):
     from .bench import bench_analysis
 
@@ -105,6 +111,20 @@ def build_parser():
     a = sub.add_parser("bench-analysis", help="seconds per call of each analysis function on one frame (prints JSON)")
     a.add_argument("--particles", type=int, default=10_000)
     a.set_defaults(func=_bench_analysis)
+
+    g = sub.add_parser("bench-colony", help="wall time for a free colony of rods to grow from one cell to each size "
+                       "(prints a line per size; JSON and chart optional)")
+    g.add_argument("--aspect", type=float, default=4.0, help="division aspect ratio a_d of the rods")
+    g.add_argument("--sizes", type=int, nargs="+", default=[100, 1000, 10_000], help="cell counts to time")
+    g.add_argument("--variant", action="append", metavar="KEY=VALUE[,KEY=VALUE]",
+                   help="config overrides of one variant, e.g. integrator=rkc (repeatable; default: the defaults)")
+    g.add_argument("--threads", type=int, default=0, help="numba threads (0: all cores)")
+    g.add_argument("--slice", type=float, default=0.05, help="simulated time between two counts")
+    g.add_argument("--wall-limit", type=float, default=float("inf"), dest="wall_limit",
+                   help="stop a variant after this many wall seconds")
+    g.add_argument("--out", help="write the traces and times as JSON")
+    g.add_argument("--chart", help="write cells against wall and simulated time (PNG/PDF)")
+    g.set_defaults(func=_bench_colony)
 
     q = sub.add_parser("params", help="list every config key with its default and meaning")
     q.add_argument("--markdown", action="store_true", help="as the table in docs/model.md")
