@@ -9,12 +9,15 @@ side) at several ``k`` and sets their steps and observables against the two rule
 runs of the default grid, with the workflow's per-run statistics.
 
 Run:
-    python tests/bench/contact_smoothing.py run OUT [--smoothing 0.3,0.1,0.03] [--scenes disk:0.5,disk:1,channel:4]
-    python tests/bench/contact_smoothing.py table OUT CLOSEST_RESULTS CENTROID_RESULTS > docs/contact_smoothing.md
+    python tests/bench/contact_smoothing.py run OUT [--smoothing 0.3,0.1,0.03,0] [--seeds 0,1,2]
+                                                    [--scenes disk:0.5,disk:1,channel:4]
+    python tests/bench/contact_smoothing.py table OUT CENTROID_RESULTS > docs/contact_smoothing.md
 
-``CLOSEST_RESULTS`` / ``CENTROID_RESULTS`` are workflow result folders of the default
-grid's rods with ``rod_contact_point`` closest and load_centroid (for example those of
-docs/contact_rule.md); their trajectories give the reference step counts.
+Smoothing 0 is the paper's rule itself (the default), run the same way.
+``CENTROID_RESULTS`` is a workflow result folder of the default grid's rods with
+``rod_contact_point: load_centroid`` (for example that of docs/contact_rule.md): the
+other end of the family.  A run already in OUT is not run again (its statistics are
+kept), so a sweep can be extended seed by seed.
 """
 
 import glob
@@ -28,15 +31,15 @@ import netCDF4
 import numpy as np
 
 SCENES = [("disk", 0.5), ("disk", 1.0), ("channel", 4.0)]
-SMOOTHING = [0.3, 0.1, 0.03]
+SMOOTHING = [0.3, 0.1, 0.03, 0.0]
 
 
-def _name(geometry, a_d):
-    return f"rod_{geometry}_ad{a_d:g}_seed0.nc"
+def _name(geometry, a_d, seed=0):
+    return f"rod_{geometry}_ad{a_d:g}_seed{seed}.nc"
 
 
 def _run_one(args):
-    out, k, geometry, a_d = args
+    out, k, geometry, a_d, seed = args
     from proliferate.engine.simulation import Run
 
     sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
@@ -44,38 +47,43 @@ def _run_one(args):
 
     root = os.path.join(out, f"k{k:g}", "results")
     os.makedirs(os.path.join(root, "runs"), exist_ok=True)
-    path = os.path.join(root, "runs", _name(geometry, a_d))
-    cfg = dict(shape="rod", aspect=a_d, geometry=geometry, t_end=14.0, seed=0, threads=1,
+    path = os.path.join(root, "runs", _name(geometry, a_d, seed))
+    cfg = dict(shape="rod", aspect=a_d, geometry=geometry, t_end=14.0, seed=seed, threads=1,
                rod_contact_smoothing=k, progress_interval=1e9)
+    if os.path.exists(path + ".json"):
+        return json.load(open(path + ".json"))
     t0 = time.perf_counter()
-    if not os.path.exists(path):
-        Run(cfg, path).run()
+    Run(cfg, path).run()
     wall = time.perf_counter() - t0
     contact_rule_stats.main(root, [path])
     with netCDF4.Dataset(path) as ds:
         steps = int(ds.getncattr("n_steps"))
-    row = {"smoothing": k, "geometry": geometry, "a_d": a_d, "steps": steps, "wall_s": wall}
+    row = {"smoothing": k, "geometry": geometry, "a_d": a_d, "seed": seed, "steps": steps, "wall_s": wall}
+    with open(path + ".json", "w") as fh:
+        json.dump(row, fh)
     print(json.dumps(row), flush=True)
     return row
 
 
-def run(out, smoothing, scenes):
+def run(out, smoothing, seeds, scenes):
     os.makedirs(out, exist_ok=True)
-    jobs = [(out, k, g, a) for k in sorted(smoothing, reverse=True) for g, a in scenes]  # cheapest first
-    rows = []
+    jobs = [(out, k, g, a, seed) for seed in seeds for k in sorted(smoothing, reverse=True) for g, a in scenes]
     with multiprocessing.get_context("spawn").Pool(2) as pool:
-        for row in pool.imap(_run_one, jobs):
-            rows.append(row)
-            with open(os.path.join(out, "runs.json"), "w") as fh:
-                json.dump(rows, fh, indent=1)
+        for _row in pool.imap_unordered(_run_one, jobs):
+            pass
+
+
+def _rows(out):
+    return [json.load(open(p)) for p in sorted(glob.glob(os.path.join(out, "k*", "results", "runs", "*.nc.json")))]
 
 
 def _steps(results, geometry, a_d):
-    path = os.path.join(results, "runs", _name(geometry, a_d))
-    if not os.path.exists(path):
-        return None
-    with netCDF4.Dataset(path) as ds:
-        return int(ds.getncattr("n_steps"))
+    """Explicit steps of every seed's run of a scene in a results folder."""
+    out = []
+    for path in sorted(glob.glob(os.path.join(results, "runs", _name(geometry, a_d, "*")))):
+        with netCDF4.Dataset(path) as ds:
+            out.append(int(ds.getncattr("n_steps")))
+    return np.array(out, dtype=float)
 
 
 def _observables(results):
@@ -97,25 +105,24 @@ def _geometry_of(observable):
     return "disk" if observable.startswith("disk") else "channel"
 
 
-def table(out, closest, centroid):
-    rows = json.load(open(os.path.join(out, "runs.json")))
+def table(out, centroid):
+    rows = _rows(out)
     ks = sorted({r["smoothing"] for r in rows}, reverse=True)
     scenes = sorted({(r["geometry"], r["a_d"]) for r in rows})
-    obs = {k: _observables(os.path.join(out, f"k{k:g}", "results")) for k in ks}
-    ref_c, ref_l = _observables(closest), _observables(centroid)
-    cols = ["load_centroid (smoothing 1)"] + [f"smoothing {k:g}" for k in ks] + ["closest (smoothing 0)"]
+    folders = [centroid] + [os.path.join(out, f"k{k:g}", "results") for k in ks]
+    obs = [_observables(f) for f in folders]
+    cols = ["load_centroid (smoothing 1)"] + [f"smoothing {k:g}" + (" (closest, the paper's)" if k == 0 else "")
+                                             for k in ks]
     lines = ["<!-- generated by tests/bench/contact_smoothing.py table; do not edit -->", "",
-             "Default-grid rod scenes (t_end = 14, statistics from t = 10, seed 0 unless n says otherwise). "
-             "load_centroid: mean ± seed standard deviation (n seeds); the smoothed runs: one seed; "
-             "closest: mean (± sd where n > 1).", "",
-             "**Explicit steps to t_end** (deterministic; the cost measure). Ratio: closest's steps over the run's.", "",
+             "Default-grid rod scenes (t_end = 14, statistics from t = 10): mean ± standard deviation over "
+             "the seeds (n).", "",
+             "**Explicit steps to t_end** (deterministic; the cost measure), mean over the seeds. "
+             "In brackets: the closest rule's steps over the column's.", "",
              "| scene | " + " | ".join(cols) + " |", "|---|" + "---|" * len(cols)]
     for g, a in scenes:
-        cells = []
-        sc = _steps(closest, g, a)
-        for results in [centroid] + [os.path.join(out, f"k{k:g}", "results") for k in ks] + [closest]:
-            s = _steps(results, g, a)
-            cells.append("" if s is None else f"{s:,}" + (f" ({sc / s:.1f}x)" if sc and s else ""))
+        steps = [_steps(f, g, a) for f in folders]
+        ref = steps[-1].mean() if ks and ks[-1] == 0 and steps[-1].size else None
+        cells = ["" if not s.size else f"{s.mean():,.0f}" + (f" ({ref / s.mean():.1f}x)" if ref else "") for s in steps]
         lines.append(f"| {g}, a_d {a:g} | " + " | ".join(cells) + " |")
     lines += ["", "**Observables** (rows: the scenes run here; the session-5 comparison, docs/contact_rule.md, "
               "found these among the ones the two rules change).", "",
@@ -126,27 +133,31 @@ def table(out, closest, centroid):
             return ""
         if v.size > 1:
             return f"{v.mean():.4g} ± {v.std(ddof=1):.2g} (n={v.size})"
-        return f"{v[0]:.4g}"
+        return f"{v[0]:.4g} (n=1)"
 
-    keys = sorted({key for o in obs.values() for key in o if (_geometry_of(key[0]), key[1]) in scenes})
+    keys = sorted({key for o in obs for key in o if (_geometry_of(key[0]), key[1]) in scenes})
     for name, a in keys:
-        vals = [ref_l.get((name, a))] + [obs[k].get((name, a)) for k in ks] + [ref_c.get((name, a))]
-        lines.append(f"| {name} | {a:g} | " + " | ".join(cell(v) for v in vals) + " |")
-    lines += ["", "Wall seconds of the smoothed runs (two side by side, one thread each): " +
-              ", ".join(f"{r['geometry']} {r['a_d']:g} at {r['smoothing']:g}: {r['wall_s']:.0f}" for r in rows) + "."]
+        lines.append(f"| {name} | {a:g} | " + " | ".join(cell(o.get((name, a))) for o in obs) + " |")
+    walls = {}
+    for r in rows:
+        walls.setdefault((r["geometry"], r["a_d"], r["smoothing"]), []).append(r["wall_s"])
+    lines += ["", "Wall seconds per run (mean over seeds; two runs side by side, one thread each): " +
+              ", ".join(f"{g} {a:g} at {k:g}: {np.mean(w):.0f}" for (g, a, k), w in sorted(walls.items())) + "."]
     return "\n".join(lines) + "\n"
 
 
 def main(argv):
     if argv[0] == "run":
-        smoothing, scenes = SMOOTHING, SCENES
+        smoothing, scenes, seeds = SMOOTHING, SCENES, [0]
         if "--smoothing" in argv:
             smoothing = [float(k) for k in argv[argv.index("--smoothing") + 1].split(",")]
+        if "--seeds" in argv:
+            seeds = [int(k) for k in argv[argv.index("--seeds") + 1].split(",")]
         if "--scenes" in argv:
             scenes = [(s.split(":")[0], float(s.split(":")[1])) for s in argv[argv.index("--scenes") + 1].split(",")]
-        run(argv[1], smoothing, scenes)
+        run(argv[1], smoothing, seeds, scenes)
     elif argv[0] == "table":
-        sys.stdout.write(table(argv[1], argv[2], argv[3]))
+        sys.stdout.write(table(argv[1], argv[2]))
     else:
         raise SystemExit(__doc__)
 

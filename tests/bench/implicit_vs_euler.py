@@ -14,8 +14,8 @@ import time
 from proliferate.engine import Engine, initial_state
 
 
-def grown(shape, a_d, t=7.0):
-    cfg = dict(shape=shape, aspect=a_d, geometry="channel", seed=0)
+def grown(shape, a_d, t=7.0, extra=None):
+    cfg = dict(shape=shape, aspect=a_d, geometry="channel", seed=0, **(extra or {}))
     eng = Engine(cfg)
     st = initial_state(eng.cfg)
     eng.advance(st, t)

@@ -9,7 +9,9 @@ measure how far two equally good runs end apart: after 1e-9 W they are still clo
 (the floor for methods that stay on the reference's trajectory), after 1e-4 W they have
 decorrelated like any method with a different step (the floor for those).
 
-Run: python tests/bench/rkc_vs_euler.py OUT.json [DURATION]   (about 15 minutes; writes OUT.md too)
+Run: python tests/bench/rkc_vs_euler.py OUT.json [DURATION] [--scenes rod:4,ellipse:2] [--set KEY=VALUE ...]
+     (about 15 minutes; writes OUT.md too; --set changes the scene's model for every
+     method, the reference and the growth included, e.g. rod_contact_smoothing=0.1)
      python tests/bench/rkc_vs_euler.py --table OUT.json      (the markdown again)
 docs/speed_accuracy.md ("Runge-Kutta-Chebyshev") quotes this script's output.
 """
@@ -73,14 +75,14 @@ def measure(cfg, st0, duration):
     return out
 
 
-def main(path, duration=1.0):
+def main(path, duration=1.0, scenes=SCENES, model=None):
     rows = []
-    for shape, a_d in SCENES:
-        base, st = grown(shape, a_d)
+    for shape, a_d in scenes:
+        base, st = grown(shape, a_d, extra=model)
         ref = None
         for extra in METHODS:
             r = {"shape": shape, "a_d": a_d, "t_start": 7.0, "duration": duration, "integrator": "euler",
-                 **extra, **measure(dict(base, **extra), st, duration)}
+                 "model": dict(model or {}), **extra, **measure(dict(base, **extra), st, duration)}
             if ref is None:
                 ref = r
             elif r["status"] == 0:
@@ -117,13 +119,14 @@ def table(rows):
            "Q_yy error | anisotropy error | packing error | largest-contact error (W) | stopped |",
            "|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
+        scene = f"{r['shape']} {r['a_d']:g}" + "".join(f", {k} = {v}" for k, v in r.get("model", {}).items())
         if r["status"]:
-            out.append(f"| {r['shape']} {r['a_d']:g} | {_label(r)} | | | | | | | | {r['message'][:90]} |")
+            out.append(f"| {scene} | {_label(r)} | | | | | | | | {r['message'][:90]} |")
             continue
         err = [f"{r[k + '_error']:.4f}" if k + "_error" in r else "(reference)" for k in
                ("Q_yy", "stress_anisotropy", "packing_fraction", "max_overlap")]
         speed = f"{r['speedup_vs_default']:.2f}" if r.get("speedup_vs_default") else ""
-        out.append(f"| {r['shape']} {r['a_d']:g} | {_label(r)} | {r['seconds_per_unit_time']:.1f} | "
+        out.append(f"| {scene} | {_label(r)} | {r['seconds_per_unit_time']:.1f} | "
                    f"{r['force_evaluations']} | {speed} | " + " | ".join(err) + " | |")
     return "\n".join(out) + "\n"
 
@@ -134,4 +137,15 @@ if __name__ == "__main__":
         with open(path) as fh, open(path.rsplit(".", 1)[0] + ".md", "w") as out:
             out.write(table(json.load(fh)))
     else:
-        main(sys.argv[1], *(float(v) for v in sys.argv[2:3]))
+        import yaml
+
+        args = sys.argv[1:]
+        scenes, model = SCENES, {}
+        if "--scenes" in args:
+            scenes = [(s.split(":")[0], float(s.split(":")[1])) for s in args[args.index("--scenes") + 1].split(",")]
+        for k, a in enumerate(args):
+            if a == "--set":
+                key, value = args[k + 1].split("=", 1)
+                model[key] = yaml.safe_load(value)
+        duration = [float(a) for a in args[1:2] if not a.startswith("--")]
+        main(args[0], *duration, scenes=scenes, model=model)
