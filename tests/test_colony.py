@@ -104,7 +104,8 @@ def test_bench_colony_times_each_size_from_one_cell(tmp_path, capsys):
 
     out, png = tmp_path / "colony.json", tmp_path / "colony.png"
     assert main(["bench-colony", "--sizes", "4", "16", "--threads", "1", "--variant", "",
-                 "--variant", "rod_contact_point=closest", "--out", str(out), "--chart", str(png)]) == 0
+                 "--variant", "rod_contact_point=closest", "--out", str(out), "--chart", str(png),
+                 "--markdown", str(tmp_path / "colony.md")]) == 0
     res = json.loads(out.read_text())
     a, b = res["variants"]
     assert a["trace"][0]["n"] == 1 and not a["stopped"]
@@ -114,6 +115,8 @@ def test_bench_colony_times_each_size_from_one_cell(tmp_path, capsys):
         assert v["reached"]["4"]["n"] >= 4 and v["reached"]["16"]["t"] > v["reached"]["4"]["t"]
     assert [p["n"] for p in a["trace"]] == [p["n"] for p in b["trace"]]  # closest is the default
     assert png.stat().st_size > 1000
+    md = (tmp_path / "colony.md").read_text()
+    assert "| rod_contact_point=closest | " in md and "178 s (153-196 s)" not in md  # 10^4 not a column here
     assert "16 cells" in capsys.readouterr().out
     assert main(["bench-colony", "--variant", "integrator"]) == 2
     assert "bench-colony --variant expects key=value" in capsys.readouterr().err

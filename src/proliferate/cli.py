@@ -124,6 +124,7 @@ def build_parser():
                    help="stop a variant after this many wall seconds")
     g.add_argument("--out", help="write the traces and times as JSON")
     g.add_argument("--chart", help="write cells against wall and simulated time (PNG/PDF)")
+    g.add_argument("--markdown", help="write the times to each size as a markdown table")
     g.set_defaults(func=_bench_colony)
 
     q = sub.add_parser("params", help="list every config key with its default and meaning")
@@ -134,6 +135,7 @@ def build_parser():
 
 def main(argv=None):
     args = build_parser().parse_args(argv)
+    args.argv = list(sys.argv[1:] if argv is None else argv)  # the command line, for generated tables
     logging.basicConfig(level=logging.WARNING if args.quiet else logging.INFO,
                         format="%(asctime)s %(name)s %(levelname)s %(message)s", stream=sys.stderr)
     from .io import TrajectoryError
