@@ -1,6 +1,7 @@
 """Two grids side by side (``studies.compare``) on per-run files written by hand."""
 
 import numpy as np
+import pytest
 import xarray as xr
 
 from proliferate.studies.compare import compare
@@ -36,3 +37,20 @@ def test_difference_is_judged_by_the_seed_standard_error(tmp_path):
     one = compare(str(tmp_path / "a"), str(tmp_path / "one"))
     assert "(spread of A only)" in one and "**no**" in one  # 0.6 against 0.50 ± 0.02
     assert "one seed each: undecided" in compare(str(tmp_path / "one"), str(tmp_path / "one"))
+
+
+def test_a_seed_a_grid_lacks_is_missing_not_zero():
+    """The pair-angle fractions are sums over angle bins: a seed that one grid did not
+    run at some a_d (all NaN in the aggregate) must stay missing, not count as 0."""
+    from proliferate.studies.compare import _per_seed
+
+    angle = np.arange(1.0, 91.0, 2.0)
+    density = np.full((1, 2, 2, angle.size), 1.0 / 90.0)
+    density[0, 1, 1] = np.nan  # a_d = 1, seed 1 not run
+    dims = ("shape", "a_d", "seed")
+    dk = xr.Dataset({"pair_angle_density": (dims + ("angle",), density),
+                     **{v: (dims, np.ones((1, 2, 2))) for v in ("v_dev", "xi_global", "corr_omega", "corr_mu")}},
+                    coords=dict(shape=["rod"], a_d=[0.5, 1.0], seed=[0, 1], angle=angle))
+    near = _per_seed({"disk": dk}, "rod")["disk touching pairs within 10 deg of parallel (fraction)"]
+    assert float(near.sel(a_d=0.5, seed=1)) == pytest.approx(5 * 2 / 90.0, rel=1e-12)  # bins at 1, 3, ..., 9 deg
+    assert np.isnan(float(near.sel(a_d=1.0, seed=1)))

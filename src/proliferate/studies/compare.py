@@ -55,9 +55,9 @@ def _per_seed(agg, shape):
         out["disk decay length 1/(omega mu) (per seed)"] = 1.0 / (dk["corr_omega"] * dk["corr_mu"])
         width = float(np.diff(dk["angle"].values[:2])[0])
         near = dk["angle"] <= 10.0
-        out["disk touching pairs within 10 deg of parallel (fraction)"] = (dk["pair_angle_density"].where(near).sum("angle") * width)
+        out["disk touching pairs within 10 deg of parallel (fraction)"] = (dk["pair_angle_density"].where(near).sum("angle", min_count=1) * width)
         out["disk touching pairs within 10 deg of 90 deg (fraction)"] = (
-            dk["pair_angle_density"].where(dk["angle"] >= 80.0).sum("angle") * width)
+            dk["pair_angle_density"].where(dk["angle"] >= 80.0).sum("angle", min_count=1) * width)
     return out
 
 
