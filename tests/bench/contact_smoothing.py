@@ -10,7 +10,7 @@ runs of the default grid, with the workflow's per-run statistics.
 
 Run:
     python tests/bench/contact_smoothing.py run OUT [--smoothing 0.3,0.1,0.03,0] [--seeds 0,1,2]
-                                                    [--scenes disk:0.5,disk:1,channel:4]
+                                                    [--scenes disk:0.5,disk:1,channel:4] [--set dx_max=0.0025]
     python tests/bench/contact_smoothing.py table OUT CENTROID_RESULTS > docs/contact_smoothing.md
 
 Smoothing 0 is the paper's rule itself (the default), run the same way.
@@ -39,17 +39,17 @@ def _name(geometry, a_d, seed=0):
 
 
 def _run_one(args):
-    out, k, geometry, a_d, seed = args
+    out, k, geometry, a_d, seed, extra = args
     from proliferate.engine.simulation import Run
 
     sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
     import contact_rule_stats
 
-    root = os.path.join(out, f"k{k:g}", "results")
+    root = os.path.join(out, f"k{k:g}" + "".join(f"_{key}{v}" for key, v in extra.items()), "results")
     os.makedirs(os.path.join(root, "runs"), exist_ok=True)
     path = os.path.join(root, "runs", _name(geometry, a_d, seed))
     cfg = dict(shape="rod", aspect=a_d, geometry=geometry, t_end=14.0, seed=seed, threads=1,
-               rod_contact_smoothing=k, progress_interval=1e9)
+               rod_contact_smoothing=k, progress_interval=1e9, **extra)
     if os.path.exists(path + ".json"):
         return json.load(open(path + ".json"))
     t0 = time.perf_counter()
@@ -58,23 +58,30 @@ def _run_one(args):
     contact_rule_stats.main(root, [path])
     with netCDF4.Dataset(path) as ds:
         steps = int(ds.getncattr("n_steps"))
-    row = {"smoothing": k, "geometry": geometry, "a_d": a_d, "seed": seed, "steps": steps, "wall_s": wall}
+    row = {"smoothing": k, "geometry": geometry, "a_d": a_d, "seed": seed, "steps": steps, "wall_s": wall, **extra}
     with open(path + ".json", "w") as fh:
         json.dump(row, fh)
     print(json.dumps(row), flush=True)
     return row
 
 
-def run(out, smoothing, seeds, scenes):
+def run(out, smoothing, seeds, scenes, extra=None):
     os.makedirs(out, exist_ok=True)
-    jobs = [(out, k, g, a, seed) for seed in seeds for k in sorted(smoothing, reverse=True) for g, a in scenes]
+    jobs = [(out, k, g, a, seed, dict(extra or {}))
+            for seed in seeds for k in sorted(smoothing, reverse=True) for g, a in scenes]
     with multiprocessing.get_context("spawn").Pool(2) as pool:
         for _row in pool.imap_unordered(_run_one, jobs):
             pass
 
 
-def _rows(out):
-    return [json.load(open(p)) for p in sorted(glob.glob(os.path.join(out, "k*", "results", "runs", "*.nc.json")))]
+def _rows(out, tagged=False):
+    """The per-run records: of the smoothing sweep, or (``tagged``) of the runs with
+    extra settings (``--set``), which sit in folders named after them."""
+    rows = [json.load(open(p)) for p in sorted(glob.glob(os.path.join(out, "k*", "results", "runs", "*.nc.json")))]
+    return [r for r in rows if bool(set(r) - BASE_KEYS) == tagged]
+
+
+BASE_KEYS = {"smoothing", "geometry", "a_d", "seed", "steps", "wall_s"}
 
 
 def _steps(results, geometry, a_d):
@@ -87,17 +94,21 @@ def _steps(results, geometry, a_d):
 
 
 def _observables(results):
-    """(observable, a_d) -> per-seed values of the rods, from the per-run statistics."""
-    from proliferate.studies.compare import _aggregates, _per_seed
+    """(observable, a_d) -> per-seed values of the rods (or, for the seed-pooled local
+    velocity ratio, (value, seed sd, n)), from the per-run statistics."""
+    from proliferate.studies.compare import _aggregates, _local_velocity, _per_seed
 
-    per = _per_seed(_aggregates(results), "rod")
+    agg = _aggregates(results)
     out = {}
-    for name, da in per.items():
+    for name, da in _per_seed(agg, "rod").items():
         for a_d in da["a_d"].values:
             v = da.sel(a_d=a_d).values.ravel()
             v = v[np.isfinite(v)]
             if v.size:
                 out[(name, float(a_d))] = v
+    for name, (v, sd, n) in _local_velocity(agg, "rod").items():
+        for a_d in v["a_d"].values:
+            out[(name, float(a_d))] = (float(v.sel(a_d=a_d)), float(sd.sel(a_d=a_d)), n)
     return out
 
 
@@ -131,6 +142,8 @@ def table(out, centroid):
     def cell(v):
         if v is None:
             return ""
+        if isinstance(v, tuple):
+            return f"{v[0]:.4g} ± {v[1]:.2g} (n={v[2]})" if v[2] > 1 else f"{v[0]:.4g} (n=1)"
         if v.size > 1:
             return f"{v.mean():.4g} ± {v.std(ddof=1):.2g} (n={v.size})"
         return f"{v[0]:.4g} (n=1)"
@@ -138,6 +151,41 @@ def table(out, centroid):
     keys = sorted({key for o in obs for key in o if (_geometry_of(key[0]), key[1]) in scenes})
     for name, a in keys:
         lines.append(f"| {name} | {a:g} | " + " | ".join(cell(o.get((name, a))) for o in obs) + " |")
+    from proliferate.studies.compare import compare
+
+    if ks and ks[-1] == 0:
+        lines += ["", "**Against the paper's rule** (`proliferate.studies.compare`, each column against smoothing 0 "
+                  "on these scenes: a difference is within the seed spread when it is at most twice its standard "
+                  "error):", ""]
+        for label, folder in zip(cols[:-1], folders[:-1]):
+            table_k = compare(folders[-1], folder, ("closest", label))
+            summary = table_k.strip().splitlines()[-1]
+            beyond = [line.split("|")[1].strip() + " at a_d " + line.split("|")[2].strip()
+                      + " (" + line.split("**no** (")[1].split(")")[0] + ")"
+                      for line in table_k.splitlines() if "**no**" in line
+                      and (_geometry_of(line.split("|")[1].strip()), float(line.split("|")[2])) in scenes]
+            lines.append(f"- {label}: {summary}" + (" Beyond: " + "; ".join(beyond) + "." if beyond else ""))
+    tagged = {}
+    for r in _rows(out, tagged=True):
+        extra = {key: v for key, v in r.items() if key not in BASE_KEYS}
+        tagged.setdefault((r["smoothing"], tuple(sorted(extra.items()))), []).append(r)
+    if tagged:
+        lines += ["", "**The same runs with other settings** (each against the sweep's run of the same smoothing, "
+                  "seeds and scenes; `proliferate.studies.compare`):", ""]
+    for (k, extra), runs in sorted(tagged.items()):
+        folder = os.path.join(out, f"k{k:g}" + "".join(f"_{key}{v}" for key, v in extra), "results")
+        table_k = compare(os.path.join(out, f"k{k:g}", "results"), folder, ("sweep", "other"))
+        summary = table_k.strip().splitlines()[-1]
+        beyond = [line.split("|")[1].strip() + " at a_d " + line.split("|")[2].strip() + ": "
+                  + line.split("|")[3].strip() + " against " + line.split("|")[4].strip()
+                  for line in table_k.splitlines() if "**no**" in line]
+        lv = [line.split("|")[3].strip() + " against " + line.split("|")[4].strip()
+              for line in table_k.splitlines() if line.startswith("| local velocity ratio")]
+        steps = np.mean([r["steps"] for r in runs])
+        lines.append(f"- smoothing {k:g} with " + ", ".join(f"{key} = {v:g}" for key, v in extra)
+                     + f" ({len(runs)} runs, {steps:,.0f} steps per run): {summary}"
+                     + (" Beyond: " + "; ".join(beyond) + "." if beyond else "")
+                     + (f" Local velocity ratio: {lv[0]}." if lv else ""))
     walls = {}
     for r in rows:
         walls.setdefault((r["geometry"], r["a_d"], r["smoothing"]), []).append(r["wall_s"])
@@ -155,7 +203,12 @@ def main(argv):
             seeds = [int(k) for k in argv[argv.index("--seeds") + 1].split(",")]
         if "--scenes" in argv:
             scenes = [(s.split(":")[0], float(s.split(":")[1])) for s in argv[argv.index("--scenes") + 1].split(",")]
-        run(argv[1], smoothing, seeds, scenes)
+        extra = {}
+        for i, a in enumerate(argv):
+            if a == "--set":
+                key, value = argv[i + 1].split("=", 1)
+                extra[key] = float(value)
+        run(argv[1], smoothing, seeds, scenes, extra)
     elif argv[0] == "table":
         sys.stdout.write(table(argv[1], argv[2]))
     else:
