@@ -112,8 +112,11 @@ def _observables(results):
     return out
 
 
-def _geometry_of(observable):
-    return "disk" if observable.startswith("disk") else "channel"
+def _in_scenes(observable, a_d, scenes):
+    """Whether a row belongs to the scenes run (the local velocity pools both geometries)."""
+    if observable.startswith("local velocity"):
+        return any(a == a_d for _g, a in scenes)
+    return ("disk" if observable.startswith("disk") else "channel", a_d) in scenes
 
 
 def table(out, centroid):
@@ -148,7 +151,7 @@ def table(out, centroid):
             return f"{v.mean():.4g} ± {v.std(ddof=1):.2g} (n={v.size})"
         return f"{v[0]:.4g} (n=1)"
 
-    keys = sorted({key for o in obs for key in o if (_geometry_of(key[0]), key[1]) in scenes})
+    keys = sorted({key for o in obs for key in o if _in_scenes(key[0], key[1], scenes)})
     for name, a in keys:
         lines.append(f"| {name} | {a:g} | " + " | ".join(cell(o.get((name, a))) for o in obs) + " |")
     from proliferate.studies.compare import compare
@@ -163,7 +166,7 @@ def table(out, centroid):
             beyond = [line.split("|")[1].strip() + " at a_d " + line.split("|")[2].strip()
                       + " (" + line.split("**no** (")[1].split(")")[0] + ")"
                       for line in table_k.splitlines() if "**no**" in line
-                      and (_geometry_of(line.split("|")[1].strip()), float(line.split("|")[2])) in scenes]
+                      and _in_scenes(line.split("|")[1].strip(), float(line.split("|")[2]), scenes)]
             lines.append(f"- {label}: {summary}" + (" Beyond: " + "; ".join(beyond) + "." if beyond else ""))
     tagged = {}
     for r in _rows(out, tagged=True):
