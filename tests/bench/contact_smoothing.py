@@ -29,6 +29,7 @@ import time
 
 import netCDF4
 import numpy as np
+import yaml
 
 SCENES = [("disk", 0.5), ("disk", 1.0), ("channel", 4.0)]
 SMOOTHING = [0.3, 0.1, 0.03, 0.0]
@@ -185,7 +186,7 @@ def table(out, centroid):
         lv = [line.split("|")[3].strip() + " against " + line.split("|")[4].strip()
               for line in table_k.splitlines() if line.startswith("| local velocity ratio")]
         steps = np.mean([r["steps"] for r in runs])
-        lines.append(f"- smoothing {k:g} with " + ", ".join(f"{key} = {v:g}" for key, v in extra)
+        lines.append(f"- smoothing {k:g} with " + ", ".join(f"{key} = {v}" for key, v in extra)
                      + f" ({len(runs)} runs, {steps:,.0f} steps per run): {summary}"
                      + (" Beyond: " + "; ".join(beyond) + "." if beyond else "")
                      + (f" Local velocity ratio: {lv[0]}." if lv else ""))
@@ -210,7 +211,7 @@ def main(argv):
         for i, a in enumerate(argv):
             if a == "--set":
                 key, value = argv[i + 1].split("=", 1)
-                extra[key] = float(value)
+                extra[key] = yaml.safe_load(value)
         run(argv[1], smoothing, seeds, scenes, extra)
     elif argv[0] == "table":
         sys.stdout.write(table(argv[1], argv[2]))
