@@ -187,9 +187,16 @@ def table(out, centroid):
               for line in table_k.splitlines() if line.startswith("| local velocity ratio")]
         steps = np.mean([r["steps"] for r in runs])
         lines.append(f"- smoothing {k:g} with " + ", ".join(f"{key} = {v}" for key, v in extra)
-                     + f" ({len(runs)} runs, {steps:,.0f} steps per run): {summary}"
-                     + (" Beyond: " + "; ".join(beyond) + "." if beyond else "")
+                     + f" ({len(runs)} runs, {steps:,.0f} steps per run, {np.mean([r['wall_s'] for r in runs]):.0f} s): "
+                     + summary + (" Beyond: " + "; ".join(beyond) + "." if beyond else "")
                      + (f" Local velocity ratio: {lv[0]}." if lv else ""))
+        if k != 0 and ks and ks[-1] == 0:
+            paper = compare(folders[-1], folder, ("closest", "other"))
+            beyond = [line.split("|")[1].strip() + " at a_d " + line.split("|")[2].strip()
+                      + " (" + line.split("**no** (")[1].split(")")[0] + ")"
+                      for line in paper.splitlines() if "**no**" in line]
+            lines.append("  - against the paper's rule (smoothing 0, default settings): "
+                         + paper.strip().splitlines()[-1] + (" Beyond: " + "; ".join(beyond) + "." if beyond else ""))
     walls = {}
     for r in rows:
         walls.setdefault((r["geometry"], r["a_d"], r["smoothing"]), []).append(r["wall_s"])
