@@ -302,3 +302,27 @@ def test_hard_walls_let_no_particle_through(shape, tmp_path):
         else:
             reach = np.sqrt((f["length"] / 2 * c) ** 2 + (W / 2 * s) ** 2)
         assert np.all(np.abs(f["x"]) + reach - 4.0 < 0.02 * W)
+
+
+def test_the_engine_applies_the_configured_rod_contact_rule():
+    """A pressed, slightly tilted side-by-side pair: the engine's torques are those of
+    the contact API under the run's rod_contact_point / rod_contact_smoothing, and the
+    three rules give three different torques (so the keys reach the kernel)."""
+    from proliferate.contacts import rod_contact_force
+
+    torques = {}
+    for r, k in (("closest", 0.0), ("closest", 0.2), ("load_centroid", 0.0)):
+        cfg, model, grid = model_for(dict(shape="rod", aspect=4.0, geometry="channel",
+                                          rod_contact_point=r, rod_contact_smoothing=k))
+        W, g = model.width, 0.5
+        L = (1 + g) * model.a_d * W / 2
+        st = state([0.0, 0.3 * W], [0.0, 0.97 * W], [0.0, 2e-3], [g, g])
+        got = forces(st, model, grid)
+        f, t1, t2, _c, _h = rod_contact_force((0.0, 0.0, 0.0, L, W, model.rc),
+                                              (0.3 * W, 0.97 * W, 2e-3, L, W, model.rc),
+                                              model.stiffness, rule=r, smoothing=k)
+        assert got["fx"][0] == pytest.approx(f[0], rel=1e-12) and got["fy"][0] == pytest.approx(f[1], rel=1e-12)
+        assert got["tau"][0] == pytest.approx(t1, rel=1e-12) and got["tau"][1] == pytest.approx(t2, rel=1e-12)
+        torques[(r, k)] = t1
+    assert len({round(v, 9) for v in torques.values()}) == 3
+    assert abs(torques[("closest", 0.2)]) < abs(torques[("closest", 0.0)])
