@@ -122,3 +122,18 @@ def test_a_step_that_needs_more_stages_than_allowed_stops_with_the_documented_er
                t_end=4.0)  # the first contacts after the first divisions need more than one stage
     with pytest.raises(SimulationError, match="the rkc step went unstable or needed more than rkc_max_stages.*raise rkc_max_stages"):
         Run(cfg, str(tmp_path / "a.nc")).run()
+
+
+def test_the_spectral_radius_follows_the_divisions_of_a_small_colony():
+    """A free colony from one smooth rod (rod_contact_smoothing 0.1) at a fixed RKC step
+    of 5e-3: every division adds a touching pair at once, which in a colony of a few
+    cells raises the spectral radius several-fold between two scheduled estimates.
+    Renewed at every count change it grows on; kept until due (the old rule) it blew up
+    at 8 cells (overlap 0.64 W at t = 1.87), and with a warm start blind to the new
+    particles at 30 cells."""
+    from proliferate.bench_colony import colony_config, grow
+
+    cfg = colony_config(4.0, dict(rod_contact_smoothing=0.1, integrator="rkc", step_control="fixed",
+                                  dt_fixed=5e-3), 64, 1)
+    res = grow(cfg, [64])
+    assert res["stopped"] == "" and res["reached"]["64"]["n"] >= 64

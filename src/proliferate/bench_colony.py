@@ -17,6 +17,7 @@ cell, its default dt, CPU OpenCL, on a machine like ours): 178 s (153-196 s) fro
 """
 
 import json
+import shlex
 import time
 
 import numba
@@ -159,5 +160,5 @@ def main(args):
         chart(result, args.chart)
     if args.markdown:
         with open(args.markdown, "w") as fh:
-            fh.write(table(result, "proliferate " + " ".join(args.argv)))
+            fh.write(table(result, "proliferate " + shlex.join(args.argv)))
     return 0

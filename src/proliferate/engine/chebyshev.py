@@ -23,8 +23,9 @@ each rate evaluated with the particle lengths at the stage's own time ``t + c_j 
 (``c_j = w1 T_j'(w0) / T_j(w0)``), then growth ``g += dt gamma``.  ``s`` is the smallest with
 ``beta(s) >= 1.2 dt rho``, ``rho`` the spectral radius of ``dv/dq`` from a nonlinear
 power iteration (finite differences of v, warm-started from the last eigenvector),
-renewed every ``RHO_EVERY`` steps (divisions and removals in between keep it), after
-every rejected step and at every snapshot (so that resumed runs are byte-identical).  The step itself is set
+renewed every ``RHO_EVERY`` steps, whenever the particle count changes (a division or
+removal; warm-started from the old eigenvector on the particles that kept their index),
+after every rejected step and at every snapshot (so that resumed runs are byte-identical).  The step itself is set
 by accuracy (``stepper.PoseStepper``); ``rkc_max_stages`` caps s, and a step that
 would need more is shortened.
 """
@@ -100,6 +101,7 @@ class ChebyshevStepper(PoseStepper):
         self.stage_count = 0
         self.rho_evaluations = 0
         self._rejected_seen = 0
+        self._rho_n = -1
 
     def advance(self, st, t_target, counters):
         """As ``PoseStepper.advance``; the spectral-radius estimate starts afresh at every
@@ -118,11 +120,21 @@ class ChebyshevStepper(PoseStepper):
         biased Q_yy by 0.03 on the default ellipse channel, docs/rkc_bench_secant.md); norms in scaled coordinates (rotations times the
         bounding radius).  Warm-started from the last eigenvector when n is unchanged."""
         scratch = np.zeros(8, dtype=np.int64)
+        # a deterministic start with every component: the force velocities plus a fixed
+        # pattern, so that no mode is missed when v0 is small
+        pattern = np.cos(np.arange(3 * n) * 0.7548776662) * (np.max(np.abs(scale * v0)) + 1.0) / scale
         z = self.eigenvector
-        if z is None or z.shape[0] != 3 * n or not np.all(np.isfinite(z)) or not np.any(z):
-            # a deterministic start with every component: the force velocities plus a
-            # fixed pattern, so that no mode is missed when v0 is small
-            z = v0 + np.cos(np.arange(3 * n) * 0.7548776662) * (np.max(np.abs(scale * v0)) + 1.0) / scale
+        if z is not None and z.shape[0] != 3 * n and np.all(np.isfinite(z)):
+            # the count changed (a division or removal): the old eigenvector, block by block
+            # (x, y, theta), on the particles that kept their index; on the new particles
+            # (a daughter and the pair it forms) the pattern at the same size, so that the
+            # new contact's mode is in the start vector
+            old, keep = z.shape[0] // 3, min(z.shape[0] // 3, n)
+            z = pattern * (np.max(np.abs(self.eigenvector)) / np.max(np.abs(pattern)))
+            for b in range(3):
+                z[b * n:b * n + keep] = self.eigenvector[b * old:b * old + keep]
+        if z is None or not np.all(np.isfinite(z)) or not np.any(z):
+            z = v0 + pattern
         eps = 1e-6 * self.model.width
         rho = 0.0
         for _ in range(RHO_ITERATIONS):
@@ -145,10 +157,14 @@ class ChebyshevStepper(PoseStepper):
     # -- one step ----------------------------------------------------------------------
     def _solve(self, n, qn, g0, g1, dt, scale, w, v0):
         scratch = np.zeros(8, dtype=np.int64)
-        # a division or removal changes rho little: the estimate is kept until it is due
-        if self.rejected > self._rejected_seen or self.rho_age >= RHO_EVERY or self.eigenvector is None:
+        # renewed when the count changes too: a division adds a touching pair at once, and
+        # in a small colony that can raise rho several-fold within the RHO_EVERY steps
+        # (a fixed 5e-3 step blew up at 8 cells before); warm-started, so it is cheap
+        if (self.rejected > self._rejected_seen or self.rho_age >= RHO_EVERY or self.eigenvector is None
+                or n != self._rho_n):
             self.rho = self.spectral_radius(n, qn, g0, w, v0, scale)
             self.rho_age = 0
+            self._rho_n = n
             self._rejected_seen = self.rejected
         s = stages_for(dt * self.rho, self.max_stages)
         if SAFETY * dt * self.rho > stability_bound(s):
