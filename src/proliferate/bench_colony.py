@@ -139,7 +139,8 @@ def table(result, command=""):
         for s in sizes:
             r = v["reached"].get(str(s))
             cells.append(f"{r['wall_s']:.1f} s (t = {r['t']:.2f}, {r['steps']:,} steps)" if r else "")
-        lines.append(f"| {v['variant']} | " + " | ".join(cells) + f" | {v['stopped']} |")
+        note = f" ({v['note']})" if v.get("note") else ""
+        lines.append(f"| {v['variant']}{note} | " + " | ".join(cells) + f" | {v['stopped']} |")
     ref = [f"{med:g} s ({lo:g}-{hi:g} s)" if s == 10_000 else "" for s in sizes]
     lines.append("| CellModeller 4 (issue 10: 2D example, default dt, CPU OpenCL, a machine like ours) | "
                  + " | ".join(ref) + " | |")
