@@ -15,6 +15,7 @@ from proliferate.engine import dynamics as D
 from proliferate.engine.chebyshev import chebyshev_step, stability_bound, stage_coefficients, stages_for, SAFETY
 from proliferate.engine.jacobian import force_jacobian
 from proliferate.engine.model import new_work
+from proliferate.io import read_trajectory
 from proliferate.engine.simulation import Run
 from test_implicit import BASE, _advance, _cluster, _poses, _state
 
@@ -137,3 +138,16 @@ def test_the_spectral_radius_follows_the_divisions_of_a_small_colony():
                                   dt_fixed=5e-3), 64, 1)
     res = grow(cfg, [64])
     assert res["stopped"] == "" and res["reached"]["64"]["n"] >= 64
+
+
+def test_a_step_beyond_the_contact_bound_is_retried_with_a_fresh_spectral_radius(tmp_path):
+    """The default channel from its four founders, smooth rods (rod_contact_smoothing
+    0.1), RKC at a fixed 5e-3: a contact formed by growth between two estimates made a
+    step go unstable at t = 1.81 (overlap 0.89 W) until a step that ends beyond
+    max_overlap is retried once with rho estimated afresh and doubled."""
+    from proliferate.engine.simulation import Run
+
+    cfg = dict(shape="rod", aspect=4.0, geometry="channel", t_end=2.5, seed=0, threads=1,
+               rod_contact_smoothing=0.1, integrator="rkc", step_control="fixed", dt_fixed=5e-3)
+    traj = read_trajectory(Run(cfg, str(tmp_path / "run.nc")).run(), require_complete=True)
+    assert traj.time[-1] == pytest.approx(2.5)

@@ -25,7 +25,10 @@ each rate evaluated with the particle lengths at the stage's own time ``t + c_j 
 power iteration (finite differences of v, warm-started from the last eigenvector),
 renewed every ``RHO_EVERY`` steps, whenever the particle count changes (a division or
 removal; warm-started from the old eigenvector on the particles that kept their index),
-after every rejected step and at every snapshot (so that resumed runs are byte-identical).  The step itself is set
+after every rejected step and at every snapshot (so that resumed runs are byte-identical).
+A step that goes unstable or ends beyond the contact bound (``max_overlap`` /
+``max_chord``) is retried once with rho estimated afresh and doubled: the estimate can
+lag a stiff mode that a contact formed by growth adds between two estimates.  The step itself is set
 by accuracy (``stepper.PoseStepper``); ``rkc_max_stages`` caps s, and a step that
 would need more is shortened.
 """
@@ -102,6 +105,7 @@ class ChebyshevStepper(PoseStepper):
         self.rho_evaluations = 0
         self._rejected_seen = 0
         self._rho_n = -1
+        self.retried = 0  # steps retried with a fresh, doubled spectral radius
 
     def advance(self, st, t_target, counters):
         """As ``PoseStepper.advance``; the spectral-radius estimate starts afresh at every
@@ -166,14 +170,35 @@ class ChebyshevStepper(PoseStepper):
             self.rho_age = 0
             self._rho_n = n
             self._rejected_seen = self.rejected
+        out = self._stages(n, qn, g0, g1, dt, w, v0, scratch)
+        if out is None:
+            return qn, v0, False  # needs more stages than allowed: a shorter step
+        if out[2]:
+            return out[0], out[1], True
+        # the step went unstable or ends beyond the contact bound: the estimate missed a
+        # stiff mode that appeared since it was made (a contact formed by growth); estimate
+        # afresh, with a margin of 2, and retry once (whole runs at a fixed 5e-3 stopped
+        # this way, docs/speed_accuracy.md section 8)
+        self.eigenvector = None
+        self.rho = 2.0 * self.spectral_radius(n, qn, g0, w, v0, scale)
+        self.rho_age = 0
+        self.retried += 1
+        out = self._stages(n, qn, g0, g1, dt, w, v0, scratch)
+        if out is None:
+            return qn, v0, False
+        return out[0], out[1], out[2]
+
+    def _stages(self, n, qn, g0, g1, dt, w, v0, scratch):
+        """One RKC step with the current spectral radius: (q, v(q), sound), sound meaning
+        finite and within the contact bound; None if it needs more than rkc_max_stages."""
         s = stages_for(dt * self.rho, self.max_stages)
         if SAFETY * dt * self.rho > stability_bound(s):
-            return qn, v0, False  # needs more stages than allowed: a shorter step
+            return None  # needs more stages than allowed: a shorter step
         # each stage sees the lengths of its own time: with the start-of-step lengths the
         # stages relax towards the equilibrium of the old lengths, an error of a full
         # step's growth (8x Euler's on a growing rod cluster)
         cur = chebyshev_step(qn, v0, dt, s, lambda y, c: self._velocity(n, y, g0 + c * (g1 - g0), w, scratch)[0])
         self.stage_count += s
         self.rho_age += 1
-        v1, (vmax, _i, _worst, _wi, _wj) = self._velocity(n, cur, g1, w, scratch)
-        return cur, v1, vmax == vmax and vmax != np.inf
+        v1, (vmax, _i, worst, _wi, _wj) = self._velocity(n, cur, g1, w, scratch)
+        return cur, v1, vmax == vmax and vmax != np.inf and worst <= self.model.max_measure
