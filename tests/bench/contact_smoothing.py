@@ -172,7 +172,7 @@ def table(out, centroid):
     tagged = {}
     for r in _rows(out, tagged=True):
         extra = {key: v for key, v in r.items() if key not in BASE_KEYS}
-        tagged.setdefault((r["smoothing"], tuple(sorted(extra.items()))), []).append(r)
+        tagged.setdefault((r["smoothing"], tuple(extra.items())), []).append(r)  # the order of the folder name
     if tagged:
         lines += ["", "**The same runs with other settings** (each against the sweep's run of the same smoothing, "
                   "seeds and scenes; `proliferate.studies.compare`):", ""]
@@ -183,13 +183,15 @@ def table(out, centroid):
         beyond = [line.split("|")[1].strip() + " at a_d " + line.split("|")[2].strip() + ": "
                   + line.split("|")[3].strip() + " against " + line.split("|")[4].strip()
                   for line in table_k.splitlines() if "**no**" in line]
-        lv = [line.split("|")[3].strip() + " against " + line.split("|")[4].strip()
-              for line in table_k.splitlines() if line.startswith("| local velocity ratio")]
+        lv = ["; ".join(f"a_d {line.split('|')[2].strip()}: " + line.split("|")[3].strip() + " against "
+                        + line.split("|")[4].strip()
+                        for line in table_k.splitlines() if line.startswith("| local velocity ratio"))]
+        lv = [x for x in lv if x]
         steps = np.mean([r["steps"] for r in runs])
         lines.append(f"- smoothing {k:g} with " + ", ".join(f"{key} = {v}" for key, v in extra)
                      + f" ({len(runs)} runs, {steps:,.0f} steps per run, {np.mean([r['wall_s'] for r in runs]):.0f} s): "
                      + summary + (" Beyond: " + "; ".join(beyond) + "." if beyond else "")
-                     + (f" Local velocity ratio: {lv[0]}." if lv else ""))
+                     + (f" Local velocity ratio (top 1%), {lv[0]}." if lv else ""))
         if k != 0 and ks and ks[-1] == 0:
             paper = compare(folders[-1], folder, ("closest", "other"))
             beyond = [line.split("|")[1].strip() + " at a_d " + line.split("|")[2].strip()
