@@ -104,7 +104,6 @@ class ChebyshevStepper(PoseStepper):
         self.stage_count = 0
         self.rho_evaluations = 0
         self._rejected_seen = 0
-        self._rho_n = -1
         self.retried = 0  # steps retried with a fresh, doubled spectral radius
 
     def advance(self, st, t_target, counters):
@@ -122,7 +121,8 @@ class ChebyshevStepper(PoseStepper):
         perturbation has size 1e-6 W (the tangent: a secant of 1e-4 W leaves out the
         singular onset of shallow ellipse contacts, and those modes, integrated unstably,
         biased Q_yy by 0.03 on the default ellipse channel, docs/rkc_bench_secant.md); norms in scaled coordinates (rotations times the
-        bounding radius).  Warm-started from the last eigenvector when n is unchanged."""
+        bounding radius).  Warm-started from the last eigenvector (mapped onto the new count
+        after a division or removal)."""
         scratch = np.zeros(8, dtype=np.int64)
         # a deterministic start with every component: the force velocities plus a fixed
         # pattern, so that no mode is missed when v0 is small
@@ -165,10 +165,9 @@ class ChebyshevStepper(PoseStepper):
         # in a small colony that can raise rho several-fold within the RHO_EVERY steps
         # (a fixed 5e-3 step blew up at 8 cells before); warm-started, so it is cheap
         if (self.rejected > self._rejected_seen or self.rho_age >= RHO_EVERY or self.eigenvector is None
-                or n != self._rho_n):
+                or self.eigenvector.shape[0] != 3 * n):
             self.rho = self.spectral_radius(n, qn, g0, w, v0, scale)
             self.rho_age = 0
-            self._rho_n = n
             self._rejected_seen = self.rejected
         out = self._stages(n, qn, g0, g1, dt, w, v0, scratch)
         if out is None:
