@@ -120,6 +120,23 @@ def _in_scenes(observable, a_d, scenes):
     return ("disk" if observable.startswith("disk") else "channel", a_d) in scenes
 
 
+def _verdicts(compared, scenes=None, values=False):
+    """The summary line of a ``studies.compare`` table and, after it, the rows judged
+    beyond twice their standard error (only those of ``scenes`` if given), each with its
+    number of standard errors or (``values``) with both grids' values."""
+    beyond = []
+    for line in compared.splitlines():
+        if "**no**" not in line:
+            continue
+        cells = [c.strip() for c in line.split("|")]
+        if scenes is not None and not _in_scenes(cells[1], float(cells[2]), scenes):
+            continue
+        detail = f": {cells[3]} against {cells[4]}" if values else " (" + line.split("**no** (")[1].split(")")[0] + ")"
+        beyond.append(f"{cells[1]} at a_d {cells[2]}{detail}")
+    summary = compared.strip().splitlines()[-1]
+    return summary + (" Beyond: " + "; ".join(beyond) + "." if beyond else "")
+
+
 def table(out, centroid):
     rows = _rows(out)
     ks = sorted({r["smoothing"] for r in rows}, reverse=True)
@@ -162,13 +179,7 @@ def table(out, centroid):
                   "on these scenes: a difference is within the seed spread when it is at most twice its standard "
                   "error):", ""]
         for label, folder in zip(cols[:-1], folders[:-1]):
-            table_k = compare(folders[-1], folder, ("closest", label))
-            summary = table_k.strip().splitlines()[-1]
-            beyond = [line.split("|")[1].strip() + " at a_d " + line.split("|")[2].strip()
-                      + " (" + line.split("**no** (")[1].split(")")[0] + ")"
-                      for line in table_k.splitlines() if "**no**" in line
-                      and _in_scenes(line.split("|")[1].strip(), float(line.split("|")[2]), scenes)]
-            lines.append(f"- {label}: {summary}" + (" Beyond: " + "; ".join(beyond) + "." if beyond else ""))
+            lines.append(f"- {label}: " + _verdicts(compare(folders[-1], folder, ("closest", label)), scenes))
     tagged = {}
     for r in _rows(out, tagged=True):
         extra = {key: v for key, v in r.items() if key not in BASE_KEYS}
@@ -179,10 +190,6 @@ def table(out, centroid):
     for (k, extra), runs in sorted(tagged.items()):
         folder = os.path.join(out, f"k{k:g}" + "".join(f"_{key}{v}" for key, v in extra), "results")
         table_k = compare(os.path.join(out, f"k{k:g}", "results"), folder, ("sweep", "other"))
-        summary = table_k.strip().splitlines()[-1]
-        beyond = [line.split("|")[1].strip() + " at a_d " + line.split("|")[2].strip() + ": "
-                  + line.split("|")[3].strip() + " against " + line.split("|")[4].strip()
-                  for line in table_k.splitlines() if "**no**" in line]
         lv = ["; ".join(f"a_d {line.split('|')[2].strip()}: " + line.split("|")[3].strip() + " against "
                         + line.split("|")[4].strip()
                         for line in table_k.splitlines() if line.startswith("| local velocity ratio"))]
@@ -190,15 +197,11 @@ def table(out, centroid):
         steps = np.mean([r["steps"] for r in runs])
         lines.append(f"- smoothing {k:g} with " + ", ".join(f"{key} = {v}" for key, v in extra)
                      + f" ({len(runs)} runs, {steps:,.0f} steps per run, {np.mean([r['wall_s'] for r in runs]):.0f} s): "
-                     + summary + (" Beyond: " + "; ".join(beyond) + "." if beyond else "")
+                     + _verdicts(table_k, values=True)
                      + (f" Local velocity ratio (top 1%), {lv[0]}." if lv else ""))
         if k != 0 and ks and ks[-1] == 0:
-            paper = compare(folders[-1], folder, ("closest", "other"))
-            beyond = [line.split("|")[1].strip() + " at a_d " + line.split("|")[2].strip()
-                      + " (" + line.split("**no** (")[1].split(")")[0] + ")"
-                      for line in paper.splitlines() if "**no**" in line]
             lines.append("  - against the paper's rule (smoothing 0, default settings): "
-                         + paper.strip().splitlines()[-1] + (" Beyond: " + "; ".join(beyond) + "." if beyond else ""))
+                         + _verdicts(compare(folders[-1], folder, ("closest", "other"))))
     walls = {}
     for r in rows:
         walls.setdefault((r["geometry"], r["a_d"], r["smoothing"]), []).append(r["wall_s"])
