@@ -197,3 +197,67 @@ def test_a_small_ellipse_poking_out_of_a_large_one_is_found_in_either_order():
             kind = ellipse_contact_force(p, q, 1.0)[5]
             assert kind == "crossing", (p, q)
     assert checked >= 20
+
+
+def _scalars(e):
+    x, y, t, length, width = (float(v) for v in e)
+    return x, y, np.cos(t), np.sin(t), length / 2, width / 2
+
+
+def _random_neighbour_pairs(n, seed):
+    """Pairs of ellipses (aspects 1-6) at centre distances around the sum of their
+    bounding radii and below: the candidate pairs of a dense pack, touching or not."""
+    rng = np.random.default_rng(seed)
+    out = []
+    for _ in range(n):
+        w1, w2 = rng.uniform(0.5, 1.5, 2)
+        l1, l2 = w1 * rng.uniform(1, 6), w2 * rng.uniform(1, 6)
+        if rng.uniform() < 0.3:  # some oblate ones (axis across)
+            l1, w1 = w1, l1
+        t1, t2 = rng.uniform(-np.pi, np.pi, 2)
+        if rng.uniform() < 0.5:  # nematic neighbours
+            t2 = t1 + rng.normal(0, 0.1)
+        reach = 0.5 * (max(l1, w1) + max(l2, w2))
+        d = reach * rng.uniform(0.2, 1.0)
+        phi = rng.uniform(-np.pi, np.pi)
+        x1, y1 = rng.uniform(-50, 50, 2)
+        out.append(((x1, y1, t1, l1, w1), (x1 + d * np.cos(phi), y1 + d * np.sin(phi), t2, l2, w2)))
+    return out
+
+
+def test_the_separating_axis_shortcut_changes_no_result():
+    """The chord law with the shortcut is bit-for-bit the root search on every pair, a
+    pair the axes call separated is disjoint by shapely too, and the sample has both
+    kinds (else the comparison would prove nothing)."""
+    from proliferate.contacts.ellipse import separated
+    from proliferate.contacts.forces import ellipse_pair_force, solved_ellipse_pair_force
+
+    pairs = _random_neighbour_pairs(3000, seed=4)
+    for cat in CATEGORIES:
+        pairs += generate_cases(cat, N_CASES, seed=9)
+    roots, entering = np.empty(6), np.empty(6, dtype=np.bool_)
+    n_separated = n_solved_disjoint_unseparated = 0
+    for e1, e2 in pairs:
+        p1, p2 = _scalars(e1), _scalars(e2)
+        fast = ellipse_pair_force(*p1, *p2, 7.0, roots, entering)
+        full = solved_ellipse_pair_force(*p1, *p2, 7.0, roots, entering)
+        assert fast == full, (e1, e2, fast, full)
+        sep = separated(*p1, *p2)
+        assert sep == separated(*p2, *p1), (e1, e2)
+        if sep:
+            n_separated += 1
+            assert _polygon(e1).distance(_polygon(e2)) > 0.0, (e1, e2)
+        elif full[7] == 0:
+            n_solved_disjoint_unseparated += 1
+    assert n_separated > 500 and n_solved_disjoint_unseparated > 20, (n_separated, n_solved_disjoint_unseparated)
+
+
+def test_the_separating_axes_see_a_gap_of_a_parallel_pair_down_to_the_margin():
+    """Side by side, the minor axis separates a gap of 1e-6 W and no overlap at all."""
+    from proliferate.contacts.ellipse import separated
+
+    for gap, expected in ((1e-6, True), (-1e-6, False), (0.0, False)):
+        e1 = _scalars((0.0, 0.0, 0.3, 4.0, 1.0))
+        off = 1.0 + gap
+        e2 = _scalars((-np.sin(0.3) * off, np.cos(0.3) * off, 0.3, 4.0, 1.0))
+        assert separated(*e1, *e2) == expected, gap

@@ -7,6 +7,9 @@ relative orientations:
   (the cost of a contact);
 * ``candidates``: centre distances uniform over the disk of the two bounding radii,
   which is what the cell lists hand the kernels (most are rejected early).
+
+Ellipse rows also time the root search alone on the same pairs (without the
+separating-axis shortcut) and give the ratio, measured in the same run.
 """
 
 import json
@@ -15,7 +18,7 @@ import time
 import numpy as np
 from ._numba import jit
 
-from .contacts.forces import ellipse_pair_force, rod_pair_force
+from .contacts.forces import ellipse_pair_force, rod_pair_force, solved_ellipse_pair_force
 from .shapes import particle_length, width_from_aspect
 from .shapes import rod as rod_shape
 from .shapes import shape as shape_of
@@ -56,17 +59,16 @@ def _run_rods(x, y, c, s, hx, hy, rc, stiffness):
 
 
 @jit()
-def _run_ellipses(x, y, c, s, a, b, stiffness):
+def _run_ellipses(x, y, c, s, a, b, stiffness, shortcut=True):
     roots = np.empty(6)
     entering = np.empty(6, dtype=np.bool_)
     acc = 0.0
     n = x.shape[1]
     touching = 0
     for k in range(n):
-        out = ellipse_pair_force(
-            x[0, k], y[0, k], c[0, k], s[0, k], a[0, k], b[0, k],
-            x[1, k], y[1, k], c[1, k], s[1, k], a[1, k], b[1, k], stiffness, roots, entering,
-        )
+        args = (x[0, k], y[0, k], c[0, k], s[0, k], a[0, k], b[0, k],
+                x[1, k], y[1, k], c[1, k], s[1, k], a[1, k], b[1, k], stiffness, roots, entering)
+        out = ellipse_pair_force(*args) if shortcut else solved_ellipse_pair_force(*args)
         acc += out[0] + out[2]
         touching += out[7] != 0
     return acc, touching
@@ -105,11 +107,13 @@ def _bench_mix(n_pairs, seed, mix):
         c, s = np.cos(th), np.sin(th)
         a = L / 2
         b = np.full_like(L, W / 2)
-        sec = _time(_run_ellipses, x, y, c, s, a, b, 1.0)
+        sec = _time(_run_ellipses, x, y, c, s, a, b, 1.0, True)
+        sec_search = _time(_run_ellipses, x, y, c, s, a, b, 1.0, False)
         _acc, touching = _run_ellipses(x, y, c, s, a, b, 1.0)
         results.append({
             "kernel": "ellipse", "a_d": a_d, "pairs": mix, "ns_per_pair": 1e9 * sec / n_pairs,
-            "touching_fraction": touching / n_pairs,
+            "ns_per_pair_root_search_only": 1e9 * sec_search / n_pairs,
+            "shortcut_speedup": sec_search / sec, "touching_fraction": touching / n_pairs,
         })
     return results
 

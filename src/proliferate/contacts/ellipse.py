@@ -381,6 +381,41 @@ def circle_frame_roots(A, B, C, D, E, err, roots, entering, pose):
     return n, all_neg
 
 
+# relative margin of the separating-axis test: a pair it calls separated has a gap of at
+# least ~1e-9 of its size, far above where the root finder could see a crossing (its
+# error bound on f is ~1e-14), so skipping the solve cannot change a result
+_SEPARATION_MARGIN = 1e-9
+
+
+@jit(inline="always")
+def _support(c, s, a, b, ux, uy):
+    """Support half-width of an ellipse (axis (c, s), semi-axes a along, b across) along
+    the direction (ux, uy), scaled by its length."""
+    along = ux * c + uy * s
+    across = uy * c - ux * s
+    return np.sqrt(a * a * along * along + b * b * across * across)
+
+
+@jit(inline="always")
+def _separates(wx, wy, ux, uy, c1, s1, a1, b1, c2, s2, a2, b2):
+    reach = _support(c1, s1, a1, b1, ux, uy) + _support(c2, s2, a2, b2, ux, uy)
+    return abs(wx * ux + wy * uy) > reach * (1.0 + _SEPARATION_MARGIN)
+
+
+@jit()
+def separated(x1, y1, c1, s1, a1, b1, x2, y2, c2, s2, a2, b2):
+    """True if one of five axes (the line of centres, both axes of both ellipses)
+    separates the two ellipses: a proof that they are disjoint, at ~20 flops instead of
+    a root search.  False says nothing (the pair may still be disjoint)."""
+    wx = x2 - x1
+    wy = y2 - y1
+    return (_separates(wx, wy, wx, wy, c1, s1, a1, b1, c2, s2, a2, b2)
+            or _separates(wx, wy, -s1, c1, c1, s1, a1, b1, c2, s2, a2, b2)
+            or _separates(wx, wy, -s2, c2, c1, s1, a1, b1, c2, s2, a2, b2)
+            or _separates(wx, wy, c1, s1, c1, s1, a1, b1, c2, s2, a2, b2)
+            or _separates(wx, wy, c2, s2, c1, s1, a1, b1, c2, s2, a2, b2))
+
+
 @jit()
 def ellipse_pair_geometry(x1, y1, c1, s1, a1, b1, x2, y2, c2, s2, a2, b2, roots, entering):
     """Classify the pair and find the intersection angles on ellipse 1.

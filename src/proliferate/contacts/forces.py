@@ -40,6 +40,7 @@ from .ellipse import (
     chord_midangle,
     circle_to_world_offset,
     ellipse_pair_geometry,
+    separated,
     solve_in_first_frame,
     swapped_kind,
 )
@@ -81,8 +82,19 @@ def ellipse_pair_force(x1, y1, c1, s1, a1, b1, x2, y2, c2, s2, a2, b2, stiffness
 
     The outlines are intersected in the frame of the smaller ellipse (see
     ``ellipse.solve_in_first_frame``): a small ellipse that barely pokes out of a large
-    one is resolved where its dip stands out of the rounding of f.
+    one is resolved where its dip stands out of the rounding of f.  A pair that a
+    separating axis proves disjoint (most candidate pairs of elongated ellipses) is
+    returned as such without the root search, with the same zeros the search gives.
     """
+    if separated(x1, y1, c1, s1, a1, b1, x2, y2, c2, s2, a2, b2):
+        return 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, DISJOINT, 0
+    return solved_ellipse_pair_force(x1, y1, c1, s1, a1, b1, x2, y2, c2, s2, a2, b2, stiffness, roots, entering)
+
+
+@jit()
+def solved_ellipse_pair_force(x1, y1, c1, s1, a1, b1, x2, y2, c2, s2, a2, b2, stiffness, roots, entering):
+    """:func:`ellipse_pair_force` by the root search alone, for every pair (the
+    reference the separating-axis shortcut is tested and benchmarked against)."""
     if solve_in_first_frame(a1, b1, a2, b2):
         return _ellipse_pair_force(x1, y1, c1, s1, a1, b1, x2, y2, c2, s2, a2, b2, stiffness, roots, entering)
     fx, fy, t2, t1, cx, cy, m, kind, n = _ellipse_pair_force(

@@ -27,7 +27,7 @@ the gradient there.
 import numpy as np
 
 from .._numba import jit
-from .ellipse import CROSSING, DISJOINT, chord_midangle, circle_to_world_offset, ellipse_pair_geometry, solve_in_first_frame
+from .ellipse import CROSSING, DISJOINT, chord_midangle, circle_to_world_offset, ellipse_pair_geometry, separated, solve_in_first_frame
 from .rounded_rect import frame_contact, frames_apart
 
 _TWO_PI = 2.0 * np.pi
@@ -122,7 +122,10 @@ def _overlap_area(x1, y1, c1, s1, a1, b1, x2, y2, c2, s2, a2, b2, roots, enterin
 @jit()
 def ellipse_overlap_area(x1, y1, c1, s1, a1, b1, x2, y2, c2, s2, a2, b2, roots, entering):
     """Overlap area of two ellipses (semi-axes ``a, b``), solved in the smaller one's
-    frame like the chord law; ``roots``/``entering`` are scratch (6,)."""
+    frame like the chord law; ``roots``/``entering`` are scratch (6,).  Zero at once for
+    a pair a separating axis proves disjoint."""
+    if separated(x1, y1, c1, s1, a1, b1, x2, y2, c2, s2, a2, b2):
+        return 0.0
     if solve_in_first_frame(a1, b1, a2, b2):
         return _overlap_area(x1, y1, c1, s1, a1, b1, x2, y2, c2, s2, a2, b2, roots, entering)
     return _overlap_area(x2, y2, c2, s2, a2, b2, x1, y1, c1, s1, a1, b1, roots, entering)
