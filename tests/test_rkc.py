@@ -151,3 +151,50 @@ def test_a_step_beyond_the_contact_bound_is_retried_with_a_fresh_spectral_radius
                rod_contact_smoothing=0.1, integrator="rkc", step_control="fixed", dt_fixed=5e-3)
     traj = read_trajectory(Run(cfg, str(tmp_path / "run.nc")).run(), require_complete=True)
     assert traj.time[-1] == pytest.approx(2.5)
+
+
+def _isolated(st, reach):
+    """Indices of particles with no other particle's centre within ``reach``."""
+    x, y = st.x[:st.n], st.y[:st.n]
+    d = np.hypot(x[:, None] - x[None, :], y[:, None] - y[None, :])
+    np.fill_diagonal(d, np.inf)
+    return np.flatnonzero(d.min(axis=1) > reach)
+
+
+def test_no_rod_is_flung_out_of_a_small_colony_at_a_fixed_step():
+    """A free colony from one smooth rod at a fixed RKC step of 5e-3, in slices of 0.5
+    (the estimate starts afresh at each, as at every snapshot).  After a division the
+    estimate came out up to 17x too low; the unstable mode flung a rod clear of every
+    contact (finite, no overlap, so the step was kept) until a step whose local error
+    estimate exceeds 0.1 W is treated as unstable and retried."""
+    from proliferate.bench_colony import colony_config
+    from proliferate.engine.engine import Engine, initial_state
+    from proliferate.shapes import shape as shape_of
+
+    cfg = colony_config(4.0, dict(rod_contact_smoothing=0.1, integrator="rkc", step_control="fixed",
+                                  dt_fixed=5e-3), 64, 1)
+    eng = Engine(cfg)
+    st = initial_state(cfg)
+    reach = shape_of("rod").interaction_range(4.0)
+    for t in np.arange(0.5, 5.01, 0.5):
+        assert eng.advance(st, t)[0] == 0
+        if st.n > 1:
+            assert not len(_isolated(st, reach)), (t, st.n, _isolated(st, reach))
+    assert st.n >= 30 and eng.stepper.retried > 0
+
+
+@pytest.mark.parametrize("shape", ["rod", "ellipse"])
+def test_the_gershgorin_bound_is_above_the_assembled_spectral_radius(shape):
+    cfg = dict(BASE, shape=shape, rod_contact_point="closest", integrator="rkc")
+    eng = Engine(cfg)
+    m = eng.model
+    x, y, th, g = _cluster(shape, n=9, seed=2)
+    n = len(x)
+    w = new_work(n)
+    D.particle_bodies(n, m, g, th, w)
+    rows, cols, vals = force_jacobian(n, m, eng.grid, x, y, th, w)
+    mob = np.concatenate([w.mut[:n], w.mut[:n], w.mur[:n]])
+    A = sp.diags(mob) @ sp.coo_matrix((vals, (rows, cols)), shape=(3 * n, 3 * n)).tocsr()
+    exact = np.abs(np.linalg.eigvals(A.toarray())).max()
+    bound = eng.stepper.gershgorin_bound(n, np.concatenate([x, y, th]), g, w)
+    assert exact <= bound < 4.0 * exact, (bound, exact)

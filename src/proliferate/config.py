@@ -43,6 +43,7 @@ _GENERAL = {
     "step_error": P(1e-3, float, "implicit and rkc: largest local error estimate dt/2 |v(t+dt) - v(t)| of any outline point per step (a length)", "1", minimum=0.0, exclusive_minimum=True, ours=True),
     "implicit_tol": P(1e-5, float, "implicit: Newton converged when every outline point's residual displacement is below this length (a force residual below implicit_tol / (dt mu_t))", "1", minimum=0.0, exclusive_minimum=True, ours=True),
     "rkc_max_stages": P(100, int, "rkc: most stages (force evaluations) per step; a step that needs more for stability is shortened", minimum=1, ours=True),
+    "neighbour_skin": P(0.5, float, "implicit and rkc: pair lists are made with bounding circles widened by this many W and reused until some particle moves (plus grows) by half of it; 0 makes a fresh list at every force evaluation (euler and heun always do)", "W", minimum=0.0, ours=True),
     "implicit_max_newton": P(12, int, "implicit: Newton iterations before the step is rejected and halved", minimum=1, ours=True),
     # safety
     "max_particles": P(300_000, int, "stop if the particle count exceeds this", minimum=1),

@@ -26,22 +26,30 @@ power iteration (finite differences of v, warm-started from the last eigenvector
 renewed every ``RHO_EVERY`` steps, whenever the particle count changes (a division or
 removal; warm-started from the old eigenvector on the particles that kept their index),
 after every rejected step and at every snapshot (so that resumed runs are byte-identical).
-A step that goes unstable or ends beyond the contact bound (``max_overlap`` /
-``max_chord``) is retried once with rho estimated afresh and doubled: the estimate can
-lag a stiff mode that a contact formed by growth adds between two estimates.  The step itself is set
+A step that goes unstable, ends beyond the contact bound (``max_overlap`` /
+``max_chord``) or has a local error estimate above ``UNSOUND_ERROR`` W (an unstable mode
+that flung a particle clear of its contacts; checked at fixed steps too) is retried once
+with rho the larger of a fresh estimate doubled and the Gershgorin bound of the assembled
+Jacobian (a true bound at the step's start): the estimate can lag a stiff mode that a
+contact formed by growth adds between two estimates, and a power iteration can miss one.
+Stable by construction, the retry is kept if finite and within the contact bound (its
+error is then the step's own inaccuracy, not an unstable mode).  The step itself is set
 by accuracy (``stepper.PoseStepper``); ``rkc_max_stages`` caps s, and a step that
 would need more is shortened.
 """
 
 import numpy as np
 
-from .stepper import PoseStepper
+from . import dynamics as D
+from .jacobian import force_jacobian
+from .stepper import PoseStepper, outline_speed
 
 DAMPING = 0.05     # the standard choice: |P(z)| <= 1 - damping/3 inside the interval
 SAFETY = 1.2       # beta(s) >= SAFETY * dt * rho
 RHO_EVERY = 25     # steps between spectral-radius estimates
 RHO_ITERATIONS = 12
 RHO_TOLERANCE = 0.05
+UNSOUND_ERROR = 0.1  # in W: a step whose local error estimate exceeds this went unstable
 
 
 def stage_coefficients(s, damping=DAMPING):
@@ -158,6 +166,21 @@ class ChebyshevStepper(PoseStepper):
         self.eigenvector = z
         return rho
 
+    def gershgorin_bound(self, n, q, g, w):
+        """An upper bound on the spectral radius of dv/dq at q: the largest absolute row
+        sum of ``M^{1/2} (dF/dq) M^{1/2}`` (similar to ``M dF/dq``, so the same eigenvalues;
+        Gershgorin's discs hold them all), from the assembled finite-difference Jacobian.
+        No start vector can miss a mode, which the power iteration can after a division."""
+        m = self.model
+        x, y, th = self._poses(n, q)
+        D.particle_bodies(n, m, g, th, w)
+        rows, cols, vals = force_jacobian(n, m, self.grid, x, y, th, w)
+        self.rho_evaluations += 4  # about the cost of four force evaluations
+        root = np.sqrt(np.concatenate([w.mut[:n], w.mut[:n], w.mur[:n]]))
+        sums = np.zeros(3 * n)
+        np.add.at(sums, rows, np.abs(vals) * root[rows] * root[cols])
+        return float(sums.max()) if n else 0.0
+
     # -- one step ----------------------------------------------------------------------
     def _solve(self, n, qn, g0, g1, dt, scale, w, v0):
         scratch = np.zeros(8, dtype=np.int64)
@@ -169,27 +192,30 @@ class ChebyshevStepper(PoseStepper):
             self.rho = self.spectral_radius(n, qn, g0, w, v0, scale)
             self.rho_age = 0
             self._rejected_seen = self.rejected
-        out = self._stages(n, qn, g0, g1, dt, w, v0, scratch)
+        out = self._stages(n, qn, g0, g1, dt, scale, w, v0, scratch)
         if out is None:
             return qn, v0, False  # needs more stages than allowed: a shorter step
-        if out[2]:
+        if out[2] and out[3]:
             return out[0], out[1], True
-        # the step went unstable or ends beyond the contact bound: the estimate missed a
-        # stiff mode that appeared since it was made (a contact formed by growth); estimate
-        # afresh, with a margin of 2, and retry once (whole runs at a fixed 5e-3 stopped
-        # this way, docs/speed_accuracy.md section 8)
+        # the step went unstable, ends beyond the contact bound or looks unstable by its
+        # error: the estimate missed a stiff mode that appeared since it was made (a
+        # contact formed by growth) or that its start vector missed; retry once with a
+        # radius no mode at the start can exceed (whole runs at a fixed 5e-3 stopped this
+        # way, docs/speed_accuracy.md section 8).  Stable by construction, the retry's
+        # error is the fixed step's own inaccuracy, so it is kept if finite and in bounds.
         self.eigenvector = None
-        self.rho = 2.0 * self.spectral_radius(n, qn, g0, w, v0, scale)
+        self.rho = max(2.0 * self.spectral_radius(n, qn, g0, w, v0, scale), self.gershgorin_bound(n, qn, g0, w))
         self.rho_age = 0
         self.retried += 1
-        out = self._stages(n, qn, g0, g1, dt, w, v0, scratch)
+        out = self._stages(n, qn, g0, g1, dt, scale, w, v0, scratch)
         if out is None:
             return qn, v0, False
         return out[0], out[1], out[2]
 
-    def _stages(self, n, qn, g0, g1, dt, w, v0, scratch):
-        """One RKC step with the current spectral radius: (q, v(q), sound), sound meaning
-        finite and within the contact bound; None if it needs more than rkc_max_stages."""
+    def _stages(self, n, qn, g0, g1, dt, scale, w, v0, scratch):
+        """One RKC step with the current spectral radius: (q, v(q), sound, plausible),
+        sound meaning finite and within the contact bound, plausible a local error
+        estimate below ``UNSOUND_ERROR`` W; None if it needs more than rkc_max_stages."""
         s = stages_for(dt * self.rho, self.max_stages)
         if SAFETY * dt * self.rho > stability_bound(s):
             return None  # needs more stages than allowed: a shorter step
@@ -200,4 +226,10 @@ class ChebyshevStepper(PoseStepper):
         self.stage_count += s
         self.rho_age += 1
         v1, (vmax, _i, worst, _wi, _wj) = self._velocity(n, cur, g1, w, scratch)
-        return cur, v1, vmax == vmax and vmax != np.inf and worst <= self.model.max_measure
+        sound = vmax == vmax and vmax != np.inf and worst <= self.model.max_measure
+        # an unstable mode can also fling a particle clear of every contact (finite, no
+        # overlap); its velocity then jumps within the step, so a local error estimate far
+        # beyond an accurate step's gives it away, at a fixed step too (seen: a rho 17x
+        # too low after a division flung a rod 25 W out of a colony of 20)
+        err = 0.5 * dt * outline_speed(scale * (v1 - v0), n)
+        return cur, v1, sound, err <= UNSOUND_ERROR * self.model.width

@@ -68,8 +68,26 @@ def particle_bodies(n, m, g, th, w):
                      w.L, w.c, w.s, w.hx, w.hy, w.rb, w.mut, w.mur)
 
 
+@jit(inline="always")
+def _listed_partner(xi, yi, ri, xj, yj, rj, period):
+    """(touching bounding circles, nearest-image shift) of a partner from a pair list
+    made earlier with a skin: the test and the shift of ``neighbours.candidates_of``
+    on today's positions, so that the pairs evaluated are exactly a fresh list's."""
+    dx = xj - xi
+    shift = 0.0
+    if period > 0.0:
+        if dx > 0.5 * period:
+            shift = -period
+        elif dx < -0.5 * period:
+            shift = period
+        dx += shift
+    dy = yj - yi
+    r = ri + rj
+    return dx * dx + dy * dy < r * r, shift
+
+
 @jit(parallel=True)
-def _pair_kernel(n, shape, rc, stiffness, smoothing, x, y, c, s, hx, hy, first, pj, pdx):
+def _pair_kernel(n, shape, rc, stiffness, smoothing, x, y, c, s, hx, hy, first, pj, pdx, listed, rb, period):
     npairs = first[n]
     out = np.zeros((npairs, 8))
     kind = np.zeros(npairs, dtype=np.int8)
@@ -83,7 +101,12 @@ def _pair_kernel(n, shape, rc, stiffness, smoothing, x, y, c, s, hx, hy, first, 
         for i in range(lo, hi):
             for q in range(first[i], first[i + 1]):
                 j = pj[q]
-                xj = x[j] + pdx[q]
+                shift = pdx[q]
+                if listed:
+                    near, shift = _listed_partner(x[i], y[i], rb[i], x[j], y[j], rb[j], period)
+                    if not near:
+                        continue  # kind stays PAIR_NONE
+                xj = x[j] + shift
                 fx, fy, ti, tj, cx, cy, h, k = shape_kernels.pair(
                     shape, x[i], y[i], c[i], s[i], hx[i], hy[i],
                     xj, y[j], c[j], s[j], hx[j], hy[j], rc, stiffness, smoothing, roots, entering,
@@ -103,10 +126,13 @@ def _pair_kernel(n, shape, rc, stiffness, smoothing, x, y, c, s, hx, hy, first, 
 
 
 @jit(calls_parallel=True)
-def pair_forces(n, m, x, y, w, first, pj, pdx):
+def pair_forces(n, m, x, y, w, first, pj, pdx, listed=False):
     """Force of every candidate pair into its own row: (fx, fy, tau_i, tau_j, lever_i,
-    lever_j); its kind (``shapes.PAIR_*``) and contact measure."""
-    return _pair_kernel(n, m.shape, m.rc, m.stiffness, m.smoothing, x, y, w.c, w.s, w.hx, w.hy, first, pj, pdx)
+    lever_j); its kind (``shapes.PAIR_*``) and contact measure.  ``listed``: the pairs
+    come from a list made earlier with a skin (``skin_pairs``), so each is first tested
+    for overlapping bounding circles and given its nearest image afresh."""
+    return _pair_kernel(n, m.shape, m.rc, m.stiffness, m.smoothing, x, y, w.c, w.s, w.hx, w.hy, first, pj, pdx,
+                        listed, w.rb, m.period)
 
 
 @jit()
@@ -131,14 +157,33 @@ def wall_force(m, xi, yi, ci, si, hx, hy):
 
 
 @jit(calls_parallel=True)
-def compute_forces(n, m, grid, x, y, w, counters, count):
-    """Net force, torque and virial of every particle into ``w``; returns (largest
-    contact measure, i, j) with j = -1 for a wall."""
+def skin_pairs(n, grid, x, y, rb, skin):
+    """Candidate pairs (first, pj, pdx) whose bounding circles, each widened by
+    ``skin / 2``, overlap: a list that holds every touching pair as long as no particle
+    has moved and grown its bounding radius by more than ``skin / 2`` in all (the
+    caller's check).  ``grid``'s cells must be at least the interaction range plus
+    ``skin`` wide; ``skin = 0`` is the list of one evaluation."""
     x0, y0, cell, nx, ny = grid.x0, grid.y0, grid.cell, grid.nx, grid.ny
     if grid.grows and n > 0:
         x0, y0, cell, nx, ny = grid_around(n, x, y, grid.cell)
-    first, pj, pdx = candidate_pairs(n, x, y, w.rb, x0, y0, cell, nx, ny, grid.period)
-    out, kind, measure = pair_forces(n, m, x, y, w, first, pj, pdx)
+    if skin > 0.0:
+        rb = rb[:n] + 0.5 * skin
+    return candidate_pairs(n, x, y, rb, x0, y0, cell, nx, ny, grid.period)
+
+
+@jit(calls_parallel=True)
+def compute_forces(n, m, grid, x, y, w, counters, count):
+    """Net force, torque and virial of every particle into ``w``; returns (largest
+    contact measure, i, j) with j = -1 for a wall."""
+    first, pj, pdx = skin_pairs(n, grid, x, y, w.rb, 0.0)
+    return forces_of_pairs(n, m, x, y, w, first, pj, pdx, False, counters, count)
+
+
+@jit(calls_parallel=True)
+def forces_of_pairs(n, m, x, y, w, first, pj, pdx, listed, counters, count):
+    """:func:`compute_forces` on a given pair list (``listed`` as in ``pair_forces``):
+    pair forces in parallel, then the serial sum and the walls."""
+    out, kind, measure = pair_forces(n, m, x, y, w, first, pj, pdx, listed)
     fx, fy, tau, sxx, syy, sxy = w.fx, w.fy, w.tau, w.sxx, w.syy, w.sxy
     for i in range(n):
         fx[i] = 0.0
@@ -203,6 +248,24 @@ def velocities(n, m, grid, x, y, th, g, w, counters, count):
     bound of the fastest outline point, its particle, largest contact measure, i, j)."""
     particle_bodies(n, m, g, th, w)
     worst, wi, wj = compute_forces(n, m, grid, x, y, w, counters, count)
+    vmax, imax = _rates(n, w)
+    return vmax, imax, worst, wi, wj
+
+
+@jit(calls_parallel=True)
+def velocities_listed(n, m, x, y, th, g, w, first, pj, pdx, counters, count):
+    """:func:`velocities` with the pairs taken from a skin list (``skin_pairs``) that
+    the caller has checked is still valid."""
+    particle_bodies(n, m, g, th, w)
+    worst, wi, wj = forces_of_pairs(n, m, x, y, w, first, pj, pdx, True, counters, count)
+    vmax, imax = _rates(n, w)
+    return vmax, imax, worst, wi, wj
+
+
+@jit()
+def _rates(n, w):
+    """Velocities from the forces in ``w``; returns the speed bound of the fastest
+    outline point and its particle."""
     vmax = 0.0
     imax = -1
     for i in range(n):
@@ -215,7 +278,7 @@ def velocities(n, m, grid, x, y, th, g, w, counters, count):
             imax = i
             if v != v:
                 break
-    return vmax, imax, worst, wi, wj
+    return vmax, imax
 
 
 @jit(calls_parallel=True)

@@ -12,12 +12,67 @@ Step control: the local error of a first-order step is about
 flow changes no velocity, so it costs no steps.  A ``_solve`` that fails halves the
 step; below ``dt_min`` the run stops with the documented error.  The proposed next step
 is part of the state (``dt_next``), so a resumed run is byte-identical.
+
+Pair lists with a skin: these methods evaluate velocities many times per step (stages,
+power iterations, Newton iterates) at states that differ little, so the cell-list search
+(about 40% of a rod evaluation) is made once with widened bounding circles and reused
+until some particle has moved plus grown its
+bounding radius by half the skin (``neighbour_skin``, in W), or the particles change (a
+division or removal).  A
+reused list yields exactly the touching pairs of a fresh one; only their order may
+differ, which changes sums in the last bits.  The list starts afresh at every
+``advance`` call (every snapshot interval), so resumed runs stay byte-identical.
 """
 
 import numpy as np
 
+from ..shapes import shape as shape_of
 from . import dynamics as D
-from .model import C_STEPS, new_work
+from .model import C_DIVISIONS, C_REMOVED, C_STEPS, Grid, new_work
+
+class PairList:
+    """A candidate-pair list with a skin and the check that it still holds."""
+
+    def __init__(self, model, grid, cfg, skin):
+        self.skin = 0.0
+        self.grid = grid
+        if skin > 0.0:
+            # cells wide enough for the widened circles (a fixed grid is rebuilt so; a
+            # periodic width too narrow for three such cells keeps skin 0)
+            from ..domains import domain
+            cutoff = shape_of(cfg["shape"]).interaction_range(float(cfg["aspect"])) + skin * model.width
+            x0, y0, cell, nx, ny, grows = domain(cfg).cell_grid(cutoff)
+            if not (model.period > 0.0 and nx < 3):
+                self.skin = skin * model.width
+                self.grid = Grid(x0=float(x0), y0=float(y0), cell=float(cell), nx=int(nx), ny=int(ny),
+                                 period=grid.period, grows=bool(grows))
+        self.pairs = None
+        self.builds = 0
+        self.uses = 0
+
+    def forget(self):
+        self.pairs = None
+
+    def velocities(self, n, m, x, y, th, g, w, counters, count, q):
+        """``dynamics.velocities`` at the poses (x wrapped, y, th) of the unknowns q."""
+        if self.skin == 0.0:
+            return D.velocities(n, m, self.grid, x, y, th, g, w, counters, count)
+        D.particle_bodies(n, m, g, th, w)  # the bounding radii at this state
+        rb = w.rb[:n]
+        if self.pairs is not None and self.q0.shape[0] == q.shape[0]:
+            moved = np.hypot(q[:n] - self.q0[:n], q[n:2 * n] - self.q0[n:2 * n])
+            if np.max(moved + np.maximum(rb - self.rb0, 0.0)) > 0.5 * self.skin:
+                self.pairs = None
+        else:
+            self.pairs = None
+        if self.pairs is None:
+            self.pairs = D.skin_pairs(n, self.grid, x, y, w.rb, self.skin)
+            self.q0 = q.copy()
+            self.rb0 = rb.copy()
+            self.builds += 1
+        self.uses += 1
+        first, pj, pdx = self.pairs
+        return D.velocities_listed(n, m, x, y, th, g, w, first, pj, pdx, counters, count)
 
 
 def outline_speed(dv, n):
@@ -41,6 +96,7 @@ class PoseStepper:
         self.force_evaluations = 0
         self.rejected = 0
         self.failure = ""
+        self.pair_list = PairList(self.model, self.grid, engine.cfg, float(engine.cfg["neighbour_skin"]))
 
     def _poses(self, n, q):
         """(x, y, theta) arrays of the unknowns, x wrapped into the period (the unknowns
@@ -55,7 +111,7 @@ class PoseStepper:
         the cell lists only) and growth g; the speed bound and contact check too."""
         m = self.model
         x, y, th = self._poses(n, q)
-        vmax, imax, worst, wi, wj = D.velocities(n, m, self.grid, x, y, th, g, w, counters, count)
+        vmax, imax, worst, wi, wj = self.pair_list.velocities(n, m, x, y, th, g, w, counters, count, q)
         self.force_evaluations += 1
         return np.concatenate([w.vx[:n], w.vy[:n], w.om[:n]]), (vmax, imax, worst, wi, wj)
 
@@ -100,6 +156,7 @@ class PoseStepper:
         t = st.t
         n = st.n
         next_id = st.next_id
+        self.pair_list.forget()
         while t < t_target:
             if 2 * n + 2 > cap:
                 st.n, st.next_id, st.t = n, next_id, t
@@ -135,9 +192,12 @@ class PoseStepper:
             t = t_target if last else t + dt_step
             counters[C_STEPS] += 1
             D.wrap_all(n, st.x, m.period)
+            changes = counters[C_REMOVED] + counters[C_DIVISIONS]
             n = D.remove_outside(n, p, m, counters)
             n, next_id = D.divide(n, next_id, p, m, counters)
             D.wrap_all(n, st.x, m.period)
+            if counters[C_REMOVED] + counters[C_DIVISIONS] != changes:
+                self.pair_list.forget()  # indices moved or particles changed size
             st.n, st.next_id, st.t = n, next_id, t
             if n > m.max_n:
                 return D.ERR_COUNT, n, next_id, t, -1, -1, float(n)
