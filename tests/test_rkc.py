@@ -165,8 +165,9 @@ def test_no_rod_is_flung_out_of_a_small_colony_at_a_fixed_step():
     """A free colony from one smooth rod at a fixed RKC step of 5e-3, in slices of 0.5
     (the estimate starts afresh at each, as at every snapshot).  After a division the
     estimate came out up to 17x too low; the unstable mode flung a rod clear of every
-    contact (finite, no overlap, so the step was kept) until a step whose local error
-    estimate exceeds 0.1 W is treated as unstable and retried."""
+    contact (finite, no overlap, so the step was kept) until a step that moves a rod
+    further than a stable step can (2 dt |v0| + 0.05 W) is treated as unstable and
+    retried."""
     from proliferate.bench_colony import colony_config
     from proliferate.engine.engine import Engine, initial_state
     from proliferate.shapes import shape as shape_of

@@ -27,8 +27,9 @@ renewed every ``RHO_EVERY`` steps, whenever the particle count changes (a divisi
 removal; warm-started from the old eigenvector on the particles that kept their index),
 after every rejected step and at every snapshot (so that resumed runs are byte-identical).
 A step that goes unstable, ends beyond the contact bound (``max_overlap`` /
-``max_chord``) or has a local error estimate above ``UNSOUND_ERROR`` W (an unstable mode
-that flung a particle clear of its contacts; checked at fixed steps too) is retried once
+``max_chord``) or moves an outline point further than a stable step can (twice dt times
+the fastest start speed, plus 0.05 W: an unstable mode that flung a particle clear of its
+contacts; checked at fixed steps too) is retried once
 with rho the larger of a fresh estimate doubled and the Gershgorin bound of the assembled
 Jacobian (a true bound at the step's start): the estimate can lag a stiff mode that a
 contact formed by growth adds between two estimates, and a power iteration can miss one.
@@ -49,7 +50,8 @@ SAFETY = 1.2       # beta(s) >= SAFETY * dt * rho
 RHO_EVERY = 25     # steps between spectral-radius estimates
 RHO_ITERATIONS = 12
 RHO_TOLERANCE = 0.05
-UNSOUND_ERROR = 0.1  # in W: a step whose local error estimate exceeds this went unstable
+MOTION_FACTOR = 2.0  # a step moving an outline point by more than this x dt |v0| ...
+MOTION_FLOOR = 0.05  # ... plus this many W went unstable
 
 
 def stage_coefficients(s, damping=DAMPING):
@@ -214,8 +216,9 @@ class ChebyshevStepper(PoseStepper):
 
     def _stages(self, n, qn, g0, g1, dt, scale, w, v0, scratch):
         """One RKC step with the current spectral radius: (q, v(q), sound, plausible),
-        sound meaning finite and within the contact bound, plausible a local error
-        estimate below ``UNSOUND_ERROR`` W; None if it needs more than rkc_max_stages."""
+        sound meaning finite and within the contact bound, plausible no outline point
+        moved by more than ``MOTION_FACTOR dt |v0| + MOTION_FLOOR W``; None if it needs
+        more than rkc_max_stages."""
         s = stages_for(dt * self.rho, self.max_stages)
         if SAFETY * dt * self.rho > stability_bound(s):
             return None  # needs more stages than allowed: a shorter step
@@ -228,8 +231,11 @@ class ChebyshevStepper(PoseStepper):
         v1, (vmax, _i, worst, _wi, _wj) = self._velocity(n, cur, g1, w, scratch)
         sound = vmax == vmax and vmax != np.inf and worst <= self.model.max_measure
         # an unstable mode can also fling a particle clear of every contact (finite, no
-        # overlap); its velocity then jumps within the step, so a local error estimate far
-        # beyond an accurate step's gives it away, at a fixed step too (seen: a rho 17x
-        # too low after a division flung a rod 25 W out of a colony of 20)
-        err = 0.5 * dt * outline_speed(scale * (v1 - v0), n)
-        return cur, v1, sound, err <= UNSOUND_ERROR * self.model.width
+        # overlap; seen: a rho 17x too low after a division flung a rod 25 W out of a
+        # colony of 20).  A stable step moves no further than dt |v0| along any mode
+        # (|P_s(z) - 1| <= |z| on the stability interval, as for Euler), so an outline
+        # point that moved much further gives the instability away, at a fixed step too;
+        # the floor covers what growth within the step pushes.
+        moved = outline_speed(scale * (cur - qn), n)
+        bound = MOTION_FACTOR * dt * outline_speed(scale * v0, n) + MOTION_FLOOR * self.model.width
+        return cur, v1, sound, moved <= bound
