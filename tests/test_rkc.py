@@ -49,7 +49,8 @@ def test_the_stage_count_is_the_smallest_that_is_stable():
 
 
 @pytest.mark.parametrize("shape", ["rod", "ellipse"])
-def test_the_spectral_radius_estimate_matches_the_assembled_jacobian(shape):
+def test_the_spectral_radius_estimate_and_bound_against_the_assembled_jacobian(shape):
+    """The power iteration from below, the Gershgorin bound of the retry from above."""
     cfg = dict(BASE, shape=shape, rod_contact_point="closest", integrator="rkc")
     eng = Engine(cfg)
     m = eng.model
@@ -68,6 +69,8 @@ def test_the_spectral_radius_estimate_matches_the_assembled_jacobian(shape):
     est = stp.spectral_radius(n, q, g, w, v0, scale)
     # a power iteration stopped at 5% change approaches from below
     assert 0.8 * exact < est < 1.05 * exact, (est, exact)
+    bound = stp.gershgorin_bound(n, q, g, w)
+    assert exact <= bound < 4.0 * exact, (bound, exact)
 
 
 def test_first_order_in_dt_against_a_fine_reference():
@@ -182,20 +185,3 @@ def test_no_rod_is_flung_out_of_a_small_colony_at_a_fixed_step():
         if st.n > 1:
             assert not len(_isolated(st, reach)), (t, st.n, _isolated(st, reach))
     assert st.n >= 30 and eng.stepper.retried > 0
-
-
-@pytest.mark.parametrize("shape", ["rod", "ellipse"])
-def test_the_gershgorin_bound_is_above_the_assembled_spectral_radius(shape):
-    cfg = dict(BASE, shape=shape, rod_contact_point="closest", integrator="rkc")
-    eng = Engine(cfg)
-    m = eng.model
-    x, y, th, g = _cluster(shape, n=9, seed=2)
-    n = len(x)
-    w = new_work(n)
-    D.particle_bodies(n, m, g, th, w)
-    rows, cols, vals = force_jacobian(n, m, eng.grid, x, y, th, w)
-    mob = np.concatenate([w.mut[:n], w.mut[:n], w.mur[:n]])
-    A = sp.diags(mob) @ sp.coo_matrix((vals, (rows, cols)), shape=(3 * n, 3 * n)).tocsr()
-    exact = np.abs(np.linalg.eigvals(A.toarray())).max()
-    bound = eng.stepper.gershgorin_bound(n, np.concatenate([x, y, th]), g, w)
-    assert exact <= bound < 4.0 * exact, (bound, exact)
