@@ -43,9 +43,15 @@ def _bench_contacts(args):
 
     from .bench_contacts import bench_contacts
 
+    from .bench_contacts import markdown
+
     numba.set_num_threads(1)
-    for r in bench_contacts(args.pairs):
+    results = bench_contacts(args.pairs)
+    for r in results:
         print(json.dumps(r))
+    if args.markdown:
+        with open(args.markdown, "w") as fh:
+            fh.write(markdown(results, f"proliferate bench-contacts --pairs {args.pairs} --markdown {args.markdown}"))
     return 0
 
 
@@ -106,6 +112,7 @@ def build_parser():
 
     c = sub.add_parser("bench-contacts", help="nanoseconds per pair of each contact kernel (prints JSON lines)")
     c.add_argument("--pairs", type=int, default=200_000)
+    c.add_argument("--markdown", help="also write the results as a markdown table to this file")
     c.set_defaults(func=_bench_contacts)
 
     a = sub.add_parser("bench-analysis", help="seconds per call of each analysis function on one frame (prints JSON)")
