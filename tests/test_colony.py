@@ -113,10 +113,13 @@ def test_bench_colony_times_each_size_from_one_cell(tmp_path, capsys):
         n = [p["n"] for p in v["trace"]]
         assert n == sorted(n) and n[-1] >= 16
         assert v["reached"]["4"]["n"] >= 4 and v["reached"]["16"]["t"] > v["reached"]["4"]["t"]
+        # the largest overlap of a colony of 16 rods: in contact, far below max_overlap
+        assert 0.0 < v["reached"]["16"]["largest_contact_W"] < 0.1
     assert [p["n"] for p in a["trace"]] == [p["n"] for p in b["trace"]]  # closest is the default
     assert png.stat().st_size > 1000
     md = (tmp_path / "colony.md").read_text()
     assert "| rod_contact_point=closest | " in md and "178 s (153-196 s)" not in md  # 10^4 not a column here
+    assert "W)" in md  # the largest contact at each size
     assert "16 cells" in capsys.readouterr().out
     assert main(["bench-colony", "--variant", "integrator"]) == 2
     assert "bench-colony --variant expects key=value" in capsys.readouterr().err
