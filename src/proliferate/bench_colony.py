@@ -27,7 +27,7 @@ import numpy as np
 from .config import ConfigError, validate
 from .engine import dynamics as D
 from .engine.engine import Engine, SimulationError, initial_state
-from .engine.model import C_STEPS
+from .engine.model import C_STEPS, new_work
 
 CELLMODELLER_S_TO_1E4 = (178.0, 153.0, 196.0)  # median, range; issue 10, conditions in the docstring
 
@@ -84,9 +84,16 @@ def grow(cfg, sizes, slice_time=0.05, wall_limit=np.inf, report=None):
 
 
 def _compile(aspect, overrides, threads):
-    """Compile the kernels outside the clock: a few cells for a short while."""
+    """Compile the kernels outside the clock: a few cells for a short while (and, for
+    rkc, the Jacobian bound its rare retries use)."""
     cfg = colony_config(aspect, overrides, 64, threads)
     grow(cfg, [4], slice_time=0.05)
+    if cfg["integrator"] == "rkc":
+        eng = Engine(cfg)
+        st = initial_state(cfg)
+        n = st.n
+        eng.stepper.gershgorin_bound(n, np.concatenate([st.x[:n], st.y[:n], st.theta[:n]]), st.g[:n].copy(),
+                                     new_work(n))
 
 
 def run(aspect=4.0, sizes=(100, 1000, 10_000), variants=("",), threads=0, slice_time=0.05,

@@ -39,6 +39,8 @@ by accuracy (``stepper.PoseStepper``); ``rkc_max_stages`` caps s, and a step tha
 would need more is shortened.
 """
 
+import functools
+
 import numpy as np
 
 from . import dynamics as D
@@ -52,6 +54,14 @@ RHO_ITERATIONS = 12
 RHO_TOLERANCE = 0.05
 MOTION_FACTOR = 2.0  # a step moving an outline point by more than this x dt |v0| ...
 MOTION_FLOOR = 0.05  # ... plus this many W went unstable
+
+
+@functools.lru_cache(maxsize=4)
+def _start_pattern(size):
+    """A fixed pattern with a component along every unknown (power-iteration start)."""
+    out = np.cos(np.arange(size) * 0.7548776662)
+    out.flags.writeable = False
+    return out
 
 
 def stage_coefficients(s, damping=DAMPING):
@@ -136,7 +146,7 @@ class ChebyshevStepper(PoseStepper):
         scratch = np.zeros(8, dtype=np.int64)
         # a deterministic start with every component: the force velocities plus a fixed
         # pattern, so that no mode is missed when v0 is small
-        pattern = np.cos(np.arange(3 * n) * 0.7548776662) * (np.max(np.abs(scale * v0)) + 1.0) / scale
+        pattern = _start_pattern(3 * n) * (np.max(np.abs(scale * v0)) + 1.0) / scale
         z = self.eigenvector
         if z is not None and z.shape[0] != 3 * n and np.all(np.isfinite(z)):
             # the count changed (a division or removal): the old eigenvector, block by block

@@ -253,10 +253,10 @@ def velocities(n, m, grid, x, y, th, g, w, counters, count):
 
 
 @jit(calls_parallel=True)
-def velocities_listed(n, m, x, y, th, g, w, first, pj, pdx, counters, count):
+def velocities_listed(n, m, x, y, w, first, pj, pdx, counters, count):
     """:func:`velocities` with the pairs taken from a skin list (``skin_pairs``) that
-    the caller has checked is still valid."""
-    particle_bodies(n, m, g, th, w)
+    the caller has checked is still valid, and with ``w`` already holding the bodies of
+    this state (``particle_bodies``: the caller needs their radii for that check)."""
     worst, wi, wj = forces_of_pairs(n, m, x, y, w, first, pj, pdx, True, counters, count)
     vmax, imax = _rates(n, w)
     return vmax, imax, worst, wi, wj

@@ -57,7 +57,7 @@ class PairList:
         """``dynamics.velocities`` at the poses (x wrapped, y, th) of the unknowns q."""
         if self.skin == 0.0:
             return D.velocities(n, m, self.grid, x, y, th, g, w, counters, count)
-        D.particle_bodies(n, m, g, th, w)  # the bounding radii at this state
+        D.particle_bodies(n, m, g, th, w)  # the bounding radii at this state (and the rest of the bodies)
         rb = w.rb[:n]
         if self.pairs is not None and self.q0.shape[0] == q.shape[0]:
             moved = np.hypot(q[:n] - self.q0[:n], q[n:2 * n] - self.q0[n:2 * n])
@@ -72,7 +72,7 @@ class PairList:
             self.builds += 1
         self.uses += 1
         first, pj, pdx = self.pairs
-        return D.velocities_listed(n, m, x, y, th, g, w, first, pj, pdx, counters, count)
+        return D.velocities_listed(n, m, x, y, w, first, pj, pdx, counters, count)
 
 
 def outline_speed(dv, n):
