@@ -124,7 +124,7 @@ def test_steps_far_past_the_euler_limit_stay_stable():
 def test_a_step_that_needs_more_stages_than_allowed_stops_with_the_documented_error(tmp_path):
     cfg = dict(BASE, shape="rod", integrator="rkc", rkc_max_stages=1, step_control="fixed", dt_fixed=5e-3,
                t_end=4.0)  # the first contacts after the first divisions need more than one stage
-    with pytest.raises(SimulationError, match="the rkc step went unstable or needed more than rkc_max_stages.*raise rkc_max_stages"):
+    with pytest.raises(SimulationError, match="the rkc step needed more than rkc_max_stages stages.*raise rkc_max_stages"):
         Run(cfg, str(tmp_path / "a.nc")).run()
 
 
@@ -185,3 +185,14 @@ def test_no_rod_is_flung_out_of_a_small_colony_at_a_fixed_step():
         if st.n > 1:
             assert not len(_isolated(st, reach)), (t, st.n, _isolated(st, reach))
     assert st.n >= 30 and eng.stepper.retried > 0
+
+
+def test_contacts_too_soft_for_the_pressure_stop_with_that_reason(tmp_path):
+    """A colony whose contacts exceed max_overlap even after the bounded retry stops
+    naming the contact, the bound and the remedy (not 'went unstable')."""
+    from proliferate.bench_colony import colony_config, grow
+
+    cfg = colony_config(4.0, dict(rod_contact_smoothing=0.1, integrator="rkc", step_control="fixed",
+                                  dt_fixed=5e-3, max_overlap=0.001), 64, 1)
+    res = grow(cfg, [64])
+    assert "beyond the contact bound 0.001 W" in res["stopped"] and "raise the stiffness" in res["stopped"], res["stopped"]

@@ -23,8 +23,10 @@ each rate evaluated with the particle lengths at the stage's own time ``t + c_j 
 (``c_j = w1 T_j'(w0) / T_j(w0)``), then growth ``g += dt gamma``.  ``s`` is the smallest with
 ``beta(s) >= 1.2 dt rho``, ``rho`` the spectral radius of ``dv/dq`` from a nonlinear
 power iteration (finite differences of v, warm-started from the last eigenvector),
-renewed every ``RHO_EVERY`` steps, whenever the particle count changes (a division or
-removal; warm-started from the old eigenvector on the particles that kept their index),
+renewed every ``RHO_EVERY`` steps, whenever the particle count has changed by more than
+``RENEW_FRACTION`` since the last estimate (every division below 100 particles; a
+division or removal; warm-started from the old eigenvector on the particles that kept
+their index),
 after every rejected step and at every snapshot (so that resumed runs are byte-identical).
 A step that goes unstable, ends beyond the contact bound (``max_overlap`` /
 ``max_chord``) or moves an outline point further than a stable step can (twice dt times
@@ -50,6 +52,7 @@ from .stepper import PoseStepper, outline_speed
 DAMPING = 0.05     # the standard choice: |P(z)| <= 1 - damping/3 inside the interval
 SAFETY = 1.2       # beta(s) >= SAFETY * dt * rho
 RHO_EVERY = 25     # steps between spectral-radius estimates
+RENEW_FRACTION = 0.01  # ... or sooner, once the count has changed by more than this fraction
 RHO_ITERATIONS = 12
 RHO_TOLERANCE = 0.05
 MOTION_FACTOR = 2.0  # a step moving an outline point by more than this x dt |v0| ...
@@ -196,17 +199,21 @@ class ChebyshevStepper(PoseStepper):
     # -- one step ----------------------------------------------------------------------
     def _solve(self, n, qn, g0, g1, dt, scale, w, v0):
         scratch = np.zeros(8, dtype=np.int64)
-        # renewed when the count changes too: a division adds a touching pair at once, and
-        # in a small colony that can raise rho several-fold within the RHO_EVERY steps
-        # (a fixed 5e-3 step blew up at 8 cells before); warm-started, so it is cheap
+        # renewed when the count has changed by more than RENEW_FRACTION since the last
+        # estimate too: a division adds a touching pair at once, and in a small colony that
+        # can raise rho several-fold within the RHO_EVERY steps (a fixed 5e-3 step blew up
+        # at 8 cells before), while in a large one, dividing at every step, one new pair
+        # among thousands rarely moves it and a renewal at every step cost a quarter of
+        # the run; warm-started, so it is cheap
         if (self.rejected > self._rejected_seen or self.rho_age >= RHO_EVERY or self.eigenvector is None
-                or self.eigenvector.shape[0] != 3 * n):
+                or abs(n - self.eigenvector.shape[0] // 3) > RENEW_FRACTION * (self.eigenvector.shape[0] // 3)):
             self.rho = self.spectral_radius(n, qn, g0, w, v0, scale)
             self.rho_age = 0
             self._rejected_seen = self.rejected
         out = self._stages(n, qn, g0, g1, dt, scale, w, v0, scratch)
         if out is None:
-            return qn, v0, False  # needs more stages than allowed: a shorter step
+            self.solve_failure = "needed more than rkc_max_stages stages"
+            return qn, v0, False  # a shorter step
         if out[2] and out[3]:
             return out[0], out[1], True
         # the step went unstable, ends beyond the contact bound or looks unstable by its
@@ -221,14 +228,22 @@ class ChebyshevStepper(PoseStepper):
         self.retried += 1
         out = self._stages(n, qn, g0, g1, dt, scale, w, v0, scratch)
         if out is None:
+            self.solve_failure = "needed more than rkc_max_stages stages"
             return qn, v0, False
+        if not out[2]:
+            # say which: an unstable step, or contacts the model cannot hold at this size
+            worst = out[4] / self.model.width
+            self.solve_failure = ("went unstable (non-finite velocities)" if not np.isfinite(worst) or worst <= self.model.max_measure / self.model.width
+                                  else f"ended, even with a radius bounding every mode at its start, with a contact of "
+                                       f"{worst:.3g} W, beyond the contact bound {self.model.max_measure / self.model.width:g} W "
+                                       f"(max_overlap / max_chord; the contacts are too soft for this pressure: raise the stiffness)")
         return out[0], out[1], out[2]
 
     def _stages(self, n, qn, g0, g1, dt, scale, w, v0, scratch):
-        """One RKC step with the current spectral radius: (q, v(q), sound, plausible),
-        sound meaning finite and within the contact bound, plausible no outline point
-        moved by more than ``MOTION_FACTOR dt |v0| + MOTION_FLOOR W``; None if it needs
-        more than rkc_max_stages."""
+        """One RKC step with the current spectral radius: (q, v(q), sound, plausible,
+        largest contact), sound meaning finite and within the contact bound, plausible no
+        outline point moved by more than ``MOTION_FACTOR dt |v0| + MOTION_FLOOR W``; None
+        if it needs more than rkc_max_stages."""
         s = stages_for(dt * self.rho, self.max_stages)
         if SAFETY * dt * self.rho > stability_bound(s):
             return None  # needs more stages than allowed: a shorter step
@@ -248,4 +263,4 @@ class ChebyshevStepper(PoseStepper):
         # the floor covers what growth within the step pushes.
         moved = outline_speed(scale * (cur - qn), n)
         bound = MOTION_FACTOR * dt * outline_speed(scale * v0, n) + MOTION_FLOOR * self.model.width
-        return cur, v1, sound, moved <= bound
+        return cur, v1, sound, moved <= bound, worst
