@@ -10,25 +10,14 @@ them to the kernel; one thread, best of seven passes.
 import glob
 import os
 import sys
-import time
 
 import numba
 import numpy as np
 
-from proliferate.bench_contacts import _run_ellipses
+from proliferate.bench_contacts import _run_ellipses, _time
 from proliferate.engine.neighbours import candidate_pairs, point_grid
 from proliferate.io import read_trajectory
 from proliferate.shapes import shape as shape_of
-
-
-def _best(fn, *args, repeat=7):
-    fn(*args)
-    best = np.inf
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        fn(*args)
-        best = min(best, time.perf_counter() - t0)
-    return best
 
 
 def candidate_arrays(path):
@@ -61,8 +50,8 @@ def main(results):
     for path in sorted(glob.glob(os.path.join(results, "runs", "ellipse_*.nc"))):
         arrays = candidate_arrays(path)
         m = arrays[0].shape[1]
-        with_ = _best(_run_ellipses, *arrays, 1.0, True)
-        without = _best(_run_ellipses, *arrays, 1.0, False)
+        with_ = _time(_run_ellipses, *arrays, 1.0, True, repeat=7)
+        without = _time(_run_ellipses, *arrays, 1.0, False, repeat=7)
         touching = _run_ellipses(*arrays, 1.0, True)[1] / m
         lines.append(f"| {os.path.basename(path)[:-3]} | {m} | {touching:.2f} | {1e9 * with_ / m:.0f} | "
                      f"{1e9 * without / m:.0f} | {without / with_:.2f}x |")
