@@ -66,6 +66,13 @@ MUTANTS = {
     "no refined dip test": (
         "contacts/ellipse.py", "if not (sg * fe < -err) and abs(fe) <= err:", "if False:",
         ["tests/test_contacts_ellipse.py::test_a_small_ellipse_poking_out_of_a_large_one_is_found_in_either_order"]),
+    "ellipse separating axes with a and b swapped": (
+        "contacts/ellipse.py", "return np.sqrt(a * a * along * along + b * b * across * across)",
+        "return np.sqrt(b * b * along * along + a * a * across * across)",
+        ["tests/test_contacts_ellipse.py::test_the_separating_axis_shortcut_changes_no_result"]),
+    "rkc keeps a step that moved too far": (
+        "engine/chebyshev.py", "MOTION_FACTOR = 2.0 ", "MOTION_FACTOR = 1e300 ",
+        ["tests/test_rkc.py::test_no_rod_is_flung_out_of_a_small_colony_at_a_fixed_step"]),
 }
 
 
