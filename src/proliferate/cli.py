@@ -41,9 +41,7 @@ def _bench(args):
 def _bench_contacts(args):
     import numba
 
-    from .bench_contacts import bench_contacts
-
-    from .bench_contacts import markdown
+    from .bench_contacts import bench_contacts, markdown
 
     numba.set_num_threads(1)
     results = bench_contacts(args.pairs)

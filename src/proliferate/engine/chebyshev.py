@@ -24,16 +24,14 @@ each rate evaluated with the particle lengths at the stage's own time ``t + c_j 
 ``beta(s) >= 1.2 dt rho``, ``rho`` the spectral radius of ``dv/dq`` from a nonlinear
 power iteration (finite differences of v, warm-started from the last eigenvector),
 renewed every ``RHO_EVERY`` steps, whenever the particle count has changed by more than
-``RENEW_FRACTION`` since the last estimate (every division below 100 particles; a
-division or removal; warm-started from the old eigenvector on the particles that kept
-their index),
-after every rejected step and at every snapshot (so that resumed runs are byte-identical).
+``RENEW_FRACTION`` since the last estimate (by divisions or removals; below 100
+particles that is every one; warm-started from the old eigenvector on the particles that
+kept their index), after every rejected step and at every snapshot (so that resumed runs are byte-identical).
 A step that goes unstable, ends beyond the contact bound (``max_overlap`` /
 ``max_chord``) or moves an outline point further than a stable step can (twice dt times
 the fastest start speed, plus 0.05 W: an unstable mode that flung a particle clear of its
-contacts; checked at fixed steps too) is retried once
-with rho the larger of a fresh estimate doubled and the Gershgorin bound of the assembled
-Jacobian (a true bound at the step's start): the estimate can lag a stiff mode that a
+contacts; checked at fixed steps too) is retried once with rho the larger of a fresh
+estimate doubled and the Gershgorin bound of the assembled Jacobian (a true bound at the step's start): the estimate can lag a stiff mode that a
 contact formed by growth adds between two estimates, and a power iteration can miss one.
 Stable by construction, the retry is kept if finite and within the contact bound (its
 error is then the step's own inaccuracy, not an unstable mode).  The step itself is set
@@ -47,7 +45,7 @@ import numpy as np
 
 from . import dynamics as D
 from .jacobian import force_jacobian
-from .stepper import PoseStepper, outline_speed
+from .stepper import PoseStepper, mobilities, outline_speed
 
 DAMPING = 0.05     # the standard choice: |P(z)| <= 1 - damping/3 inside the interval
 SAFETY = 1.2       # beta(s) >= SAFETY * dt * rho
@@ -127,7 +125,7 @@ class ChebyshevStepper(PoseStepper):
         self.stage_count = 0
         self.rho_evaluations = 0
         self._rejected_seen = 0
-        self.retried = 0  # steps retried with a fresh, doubled spectral radius
+        self.retried = 0  # steps retried with a radius at least the Gershgorin bound
 
     def advance(self, st, t_target, counters):
         """As ``PoseStepper.advance``; the spectral-radius estimate starts afresh at every
@@ -191,7 +189,7 @@ class ChebyshevStepper(PoseStepper):
         D.particle_bodies(n, m, g, th, w)
         rows, cols, vals = force_jacobian(n, m, self.grid, x, y, th, w)
         self.rho_evaluations += 4  # about the cost of four force evaluations
-        root = np.sqrt(np.concatenate([w.mut[:n], w.mut[:n], w.mur[:n]]))
+        root = np.sqrt(mobilities(n, w))
         sums = np.zeros(3 * n)
         np.add.at(sums, rows, np.abs(vals) * root[rows] * root[cols])
         return float(sums.max()) if n else 0.0
@@ -216,8 +214,8 @@ class ChebyshevStepper(PoseStepper):
             return qn, v0, False  # a shorter step
         if out[2] and out[3]:
             return out[0], out[1], True
-        # the step went unstable, ends beyond the contact bound or looks unstable by its
-        # error: the estimate missed a stiff mode that appeared since it was made (a
+        # the step went unstable, ends beyond the contact bound or moved too far for a
+        # stable step: the estimate missed a stiff mode that appeared since it was made (a
         # contact formed by growth) or that its start vector missed; retry once with a
         # radius no mode at the start can exceed (whole runs at a fixed 5e-3 stopped this
         # way, docs/speed_accuracy.md section 8).  Stable by construction, the retry's
@@ -232,11 +230,13 @@ class ChebyshevStepper(PoseStepper):
             return qn, v0, False
         if not out[2]:
             # say which: an unstable step, or contacts the model cannot hold at this size
-            worst = out[4] / self.model.width
-            self.solve_failure = ("went unstable (non-finite velocities)" if not np.isfinite(worst) or worst <= self.model.max_measure / self.model.width
-                                  else f"ended, even with a radius bounding every mode at its start, with a contact of "
-                                       f"{worst:.3g} W, beyond the contact bound {self.model.max_measure / self.model.width:g} W "
-                                       f"(max_overlap / max_chord; the contacts are too soft for this pressure: raise the stiffness)")
+            worst, bound = out[4] / self.model.width, self.model.max_measure / self.model.width
+            if worst > bound:
+                self.solve_failure = (f"ended, even with a radius bounding every mode at its start, with a contact of "
+                                      f"{worst:.3g} W, beyond the contact bound {bound:g} W (max_overlap / max_chord; "
+                                      f"the contacts are too soft for this pressure: raise the stiffness)")
+            else:
+                self.solve_failure = "went unstable (non-finite velocities)"
         return out[0], out[1], out[2]
 
     def _stages(self, n, qn, g0, g1, dt, scale, w, v0, scratch):

@@ -30,7 +30,7 @@ from .model import (
     C_CONTACTS, C_CROSSING4, C_DIVISIONS, C_REMOVED, C_STEPS, C_WALL_CONTACTS, HEUN, N_COUNTERS, new_particles,
     new_work,
 )
-from .neighbours import candidate_pairs, grid_around
+from .neighbours import candidate_pairs, grid_around, nearest_image_overlap
 from .rng import growth_rate, standard_normal
 
 # return status of advance()
@@ -68,24 +68,6 @@ def particle_bodies(n, m, g, th, w):
                      w.L, w.c, w.s, w.hx, w.hy, w.rb, w.mut, w.mur)
 
 
-@jit(inline="always")
-def _listed_partner(xi, yi, ri, xj, yj, rj, period):
-    """(touching bounding circles, nearest-image shift) of a partner from a pair list
-    made earlier with a skin: the test and the shift of ``neighbours.candidates_of``
-    on today's positions, so that the pairs evaluated are exactly a fresh list's."""
-    dx = xj - xi
-    shift = 0.0
-    if period > 0.0:
-        if dx > 0.5 * period:
-            shift = -period
-        elif dx < -0.5 * period:
-            shift = period
-        dx += shift
-    dy = yj - yi
-    r = ri + rj
-    return dx * dx + dy * dy < r * r, shift
-
-
 @jit(parallel=True)
 def _pair_kernel(n, shape, rc, stiffness, smoothing, x, y, c, s, hx, hy, first, pj, pdx, listed, rb, period):
     npairs = first[n]
@@ -103,7 +85,9 @@ def _pair_kernel(n, shape, rc, stiffness, smoothing, x, y, c, s, hx, hy, first, 
                 j = pj[q]
                 shift = pdx[q]
                 if listed:
-                    near, shift = _listed_partner(x[i], y[i], rb[i], x[j], y[j], rb[j], period)
+                    # the test and the image of a fresh list, on today's positions, so
+                    # that exactly a fresh list's pairs are evaluated
+                    near, shift = nearest_image_overlap(x[i], y[i], rb[i], x[j], y[j], rb[j], period)
                     if not near:
                         continue  # kind stays PAIR_NONE
                 xj = x[j] + shift

@@ -35,7 +35,7 @@ from . import dynamics as D
 from .energy import contact_energy, kinetic_term
 from .jacobian import block_solve, csr_matvec, force_jacobian, hessian_matrix, potential_hessian, system_matrix
 from ..shapes import rod as rod_shape
-from .stepper import PoseStepper
+from .stepper import PoseStepper, mobilities
 
 
 @jit()
@@ -165,7 +165,7 @@ class ImplicitStepper(PoseStepper):
         D.particle_bodies(n, m, g1, th, w)
         rows, cols, vals = force_jacobian(n, m, self.grid, x, y, th, w)
         self.jacobians += 1
-        mob = np.concatenate([w.mut[:n], w.mut[:n], w.mur[:n]])
+        mob = mobilities(n, w)
         return system_matrix(n, rows, cols, vals, mob, dt)
 
     def _hessians(self, n, q, g1, dt, w):
@@ -175,7 +175,7 @@ class ImplicitStepper(PoseStepper):
         x, y, th = self._poses(n, q)
         D.particle_bodies(n, m, g1, th, w)
         self.jacobians += 1
-        return potential_hessian(n, m, self.grid, x, y, th, w), np.concatenate([w.mut[:n], w.mut[:n], w.mur[:n]])
+        return potential_hessian(n, m, self.grid, x, y, th, w), mobilities(n, w)
 
     @staticmethod
     def _newton_direction(n, rows, cols, vals, mob, dt, grad):

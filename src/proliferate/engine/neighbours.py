@@ -108,6 +108,23 @@ _STENCIL_X = (1, -1, 0, 1)
 _STENCIL_Y = (0, 1, 1, 1)
 
 
+@jit(inline="always")
+def nearest_image_overlap(xi, yi, ri, xj, yj, rj, period):
+    """(bounding circles overlap, x-offset of j's nearest periodic image) of a pair;
+    positions are wrapped into one period, ``period = 0`` for none."""
+    dx = xj - xi
+    shift = 0.0
+    if period > 0.0:
+        if dx > 0.5 * period:
+            shift = -period
+        elif dx < -0.5 * period:
+            shift = period
+        dx += shift
+    dy = yj - yi
+    r = ri + rj
+    return dx * dx + dy * dy < r * r, shift
+
+
 @jit()
 def candidates_of(i, x, y, rb, start, items, slot, idx, nx, ny, period, out_j, out_dx, width):
     """Partners of ``i`` in its half stencil whose bounding circles overlap i's.
@@ -118,7 +135,6 @@ def candidates_of(i, x, y, rb, start, items, slot, idx, nx, ny, period, out_j, o
     """
     iy = idx[i] // nx
     ix = idx[i] - iy * nx
-    half = 0.5 * period
     m = 0
     xi = x[i]
     yi = y[i]
@@ -140,17 +156,8 @@ def candidates_of(i, x, y, rb, start, items, slot, idx, nx, ny, period, out_j, o
             q0 = start[k]
         for q in range(q0, start[k + 1]):
             j = items[q]
-            dx = x[j] - xi
-            shift = 0.0
-            if period > 0.0:  # nearest image (positions are wrapped into one period)
-                if dx > half:
-                    shift = -period
-                elif dx < -half:
-                    shift = period
-                dx += shift
-            dy = y[j] - yi
-            r = ri + rb[j]
-            if dx * dx + dy * dy < r * r:
+            near, shift = nearest_image_overlap(xi, yi, ri, x[j], y[j], rb[j], period)
+            if near:
                 if m < width:
                     out_j[i, m] = j
                     out_dx[i, m] = shift

@@ -16,12 +16,11 @@ is part of the state (``dt_next``), so a resumed run is byte-identical.
 Pair lists with a skin: these methods evaluate velocities many times per step (stages,
 power iterations, Newton iterates) at states that differ little, so the cell-list search
 (about 40% of a rod evaluation) is made once with widened bounding circles and reused
-until some particle has moved plus grown its
-bounding radius by half the skin (``neighbour_skin``, in W), or the particles change (a
-division or removal).  A
-reused list yields exactly the touching pairs of a fresh one; only their order may
-differ, which changes sums in the last bits.  The list starts afresh at every
-``advance`` call (every snapshot interval), so resumed runs stay byte-identical.
+until some particle has moved plus grown its bounding radius by half the skin
+(``neighbour_skin``, in W), or the particles change (a division or removal).  A reused
+list yields exactly the touching pairs of a fresh one; only their order may differ,
+which changes sums in the last bits.  The list starts afresh at every ``advance`` call
+(every snapshot interval), so resumed runs stay byte-identical.
 """
 
 import numpy as np
@@ -29,6 +28,7 @@ import numpy as np
 from ..shapes import shape as shape_of
 from . import dynamics as D
 from .model import C_DIVISIONS, C_REMOVED, C_STEPS, Grid, new_work
+
 
 class PairList:
     """A candidate-pair list with a skin and the check that it still holds."""
@@ -73,6 +73,11 @@ class PairList:
         self.uses += 1
         first, pj, pdx = self.pairs
         return D.velocities_listed(n, m, x, y, w, first, pj, pdx, counters, count)
+
+
+def mobilities(n, w):
+    """Mobility of each unknown (3n,): translational for x and y, rotational for theta."""
+    return np.concatenate([w.mut[:n], w.mut[:n], w.mur[:n]])
 
 
 def outline_speed(dv, n):
