@@ -15,7 +15,7 @@ from .common import PAIR_CONTACT, PAIR_CROSSING4, PAIR_DEEP, PAIR_NONE, Shape
 CODE = 1
 
 PARAMETERS = {
-    "ellipse_stiffness": P(300.0, float, "chord-law stiffness k_e, force per chord length (median overlap <= 2% W at the centre of the default channel)", minimum=0.0, exclusive_minimum=True, ours=True),
+    "ellipse_stiffness": P(450.0, float, "chord-law stiffness k_e, force per chord length (largest overlap <= 0.1 W in the default channel; docs/model.md)", minimum=0.0, exclusive_minimum=True, ours=True),
     "max_chord": P(2.0, float, "stop if an ellipse contact's chord exceeds this multiple of W", minimum=0.0, exclusive_minimum=True),
 }
 
