@@ -28,9 +28,10 @@ def _overlap(bad=()):
     ok = np.ones((2, 2, len(ASPECTS), 1))
     for g, s, a in bad:
         ok[geoms.index(g), shapes.index(s), ASPECTS.index(a), 0] = 0
+    # a flagged run broke the bound on the largest overlap
     ds = xr.Dataset({"overlap_ok": (("geometry", "shape", "a_d", "seed"), ok),
-                     "overlap_median": (("geometry", "shape", "a_d", "seed"), 0.01 * ok),
-                     "overlap_max": (("geometry", "shape", "a_d", "seed"), 0.05 * ok)},
+                     "overlap_median": (("geometry", "shape", "a_d", "seed"), 0.01 * np.ones_like(ok)),
+                     "overlap_max": (("geometry", "shape", "a_d", "seed"), np.where(ok == 1, 0.05, 0.145))},
                     coords={"geometry": geoms, "shape": shapes, "a_d": ASPECTS, "seed": [0]})
     ds.attrs.update(median_bound=0.02, largest_bound=0.1)
     return ds
@@ -78,7 +79,21 @@ def test_a_claim_using_a_flagged_run_is_not_resolved():
     r = _row(rows, "Q_yy_sign")
     assert r["verdict"] == C.OPEN and "outside the overlap criterion" in r["reason"]
     text = C.report_markdown(agg)
-    assert "Runs outside it: channel rod a_d=4." in text
+    assert "Runs outside it: channel rod a_d=4 (largest 0.145 W > 0.1 W)." in text
+
+
+def test_a_flagged_run_names_every_bound_it_broke():
+    ov = _overlap(bad=[("disk", "ellipse", 1.0)])
+    assert C.breaches(ov, "disk", "ellipse", 1.0) == ["largest 0.145 W > 0.1 W"]
+    ov["overlap_median"].loc[dict(geometry="disk", shape="ellipse", a_d=1.0)] = 0.03
+    ov["n_deep"] = xr.zeros_like(ov["overlap_ok"])
+    ov["n_deep"].loc[dict(geometry="disk", shape="ellipse", a_d=1.0)] = 2
+    assert C.breaches(ov, "disk", "ellipse", 1.0) == ["median at the centre 0.03 W > 0.02 W", "largest 0.145 W > 0.1 W",
+                                                      "2 deep contacts"]
+    # flagged at study time, inside the bounds these attributes state: it says only that
+    ov = _overlap(bad=[("channel", "rod", 2.0)])
+    ov.attrs["largest_bound"] = 0.2
+    assert C.breaches(ov, "channel", "rod", 2.0) == ["overlap_ok = 0"]
 
 
 def test_report_has_one_row_per_claim_and_survives_missing_aggregates():

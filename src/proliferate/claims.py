@@ -572,6 +572,21 @@ def flagged_runs(overlap):
     return out
 
 
+def breaches(overlap, geometry, shape, a_d):
+    """Which bound of the overlap criterion a run broke, worst seed first, e.g.
+    ``largest 0.145 W > 0.1 W``: a flagged run says why it was flagged."""
+    run = overlap.sel(geometry=geometry, shape=shape, a_d=a_d)
+    out = []
+    for name, bound_key, label in (("overlap_median", "median_bound", "median at the centre"),
+                                   ("overlap_max", "largest_bound", "largest")):
+        bound = overlap.attrs.get(bound_key)
+        if name in run and bound is not None:
+            worst = float(run[name].max())
+            if worst > bound:
+                out.append(f"{label} {worst:.3g} W > {bound:g} W")
+    if "n_deep" in run and float(run["n_deep"].max()) > 0:
+        out.append(f"{int(run['n_deep'].max())} deep contacts")
+    return out or ["overlap_ok = 0"]
 
 
 def _shapes_run(agg):
@@ -623,7 +638,8 @@ def report_markdown(agg, grid_note="", source="`snakemake` (rule `claims`, `prol
         worst_top = float(ov["overlap_max"].max())
         lines.append(f"Largest median over the grid {worst:.4f} W, largest depth {worst_top:.4f} W "
                      f"(`overlap.overlap_median`, `overlap.overlap_max`).")
-        lines.append("Runs outside it: " + (", ".join(f"{g} {s} a_d={a:g}" for g, s, a in sorted(flagged)) or "none") + ".")
+        lines.append("Runs outside it: " + ("; ".join(f"{g} {s} a_d={a:g} ({', '.join(breaches(ov, g, s, a))})"
+                                                      for g, s, a in sorted(flagged)) or "none") + ".")
     else:
         lines.append("No overlap aggregate: the contacts were not checked.")
     lines += ["", "## Claims", "", "| figure | the paper | tested here | verdict | why | measured | from |", "|---|---|---|---|---|---|---|"]
