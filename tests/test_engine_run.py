@@ -64,6 +64,51 @@ def test_killed_run_resumes_to_the_identical_file(tmp_path):
     assert r.returncode == 0 and "nothing to do" in r.stderr
 
 
+def test_a_signal_checkpoints_at_the_next_frame_and_the_run_resumes_identically(tmp_path, monkeypatch):
+    """SIGTERM (a batch system's time limit) and SIGINT (Ctrl-C) lose nothing: with no
+    periodic checkpoint at all, the run writes one at the frame after the signal and
+    stops; run again, it resumes, and the file it finishes is byte-identical.  The
+    signals are real (sent to this process at a chosen frame), the runs in-process."""
+    from proliferate.engine import RunInterrupted
+
+    plan = {}  # frame -> signal to send once it is reached
+    progress = Run._progress
+
+    def progress_then_signal(self, st, k, *rest):
+        progress(self, st, k, *rest)
+        if k in plan:
+            os.kill(os.getpid(), plan.pop(k))
+
+    monkeypatch.setattr(Run, "_progress", progress_then_signal)
+    cfg = dict(SMALL, t_end=2.5, checkpoint_interval=1e9, progress_interval=0.0)
+    out = str(tmp_path / "out.nc")
+    handlers = [signal.getsignal(s) for s in (signal.SIGTERM, signal.SIGINT)]
+    for sig, frame in ((signal.SIGTERM, 5), (signal.SIGINT, 12)):
+        plan[frame] = sig
+        with pytest.raises(RunInterrupted, match=f"interrupted by {signal.Signals(sig).name}.*same command resumes") as err:
+            Run(dict(cfg), out).run()
+        assert err.value.signum == sig and not os.path.exists(out)
+        with np.load(os.path.join(out + ".parts", "checkpoint.npz")) as ck:
+            assert int(ck["frame"]) == frame  # the frame the signal arrived in, not the last periodic one
+        assert [signal.getsignal(s) for s in (signal.SIGTERM, signal.SIGINT)] == handlers  # put back
+    Run(dict(cfg), out).run()
+    ref = str(tmp_path / "ref.nc")
+    Run(dict(cfg), ref).run()  # uninterrupted
+    assert filecmp.cmp(out, ref, shallow=False)
+
+
+def test_the_cli_exits_with_128_plus_the_signal_when_interrupted(tmp_path, monkeypatch, capsys):
+    from proliferate import cli
+    from proliferate.engine import RunInterrupted
+
+    def interrupted(cfg, out, restart=False):
+        raise RunInterrupted("interrupted by SIGTERM at t = 1 (frame 10/25); checkpoint written", signal.SIGTERM)
+
+    monkeypatch.setattr("proliferate.engine.simulate", interrupted)
+    assert cli.main(["-q", "simulate", "--out", str(tmp_path / "o.nc")]) == 128 + signal.SIGTERM
+    assert "interrupted by SIGTERM" in capsys.readouterr().err
+
+
 def test_existing_output_of_another_config_is_refused(tmp_path):
     out = str(tmp_path / "y.nc")
     Run(dict(SMALL, t_end=0.3), out).run()

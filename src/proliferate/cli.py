@@ -10,7 +10,7 @@ from .config import ConfigError, help_table, load_yaml, parse_set, validate
 
 
 def _simulate(args):
-    from .engine import SimulationError, simulate
+    from .engine import RunInterrupted, SimulationError, simulate
 
     cfg = load_yaml(args.config) if args.config else {}
     for key, value in (("shape", args.shape), ("aspect", args.aspect), ("geometry", args.geometry),
@@ -21,6 +21,9 @@ def _simulate(args):
     cfg = validate(cfg)
     try:
         simulate(cfg, args.out, restart=args.restart)
+    except RunInterrupted as err:
+        print(f"proliferate: {err}", file=sys.stderr)
+        return 128 + int(err.signum)  # the shell's convention for a signal's exit status
     except SimulationError as err:
         print(f"proliferate: simulation stopped: {err}", file=sys.stderr)
         return 3

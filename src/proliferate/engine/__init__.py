@@ -3,6 +3,6 @@ counter-based randomness (``rng``), the engine that steps a state (``engine``) a
 run driver that persists it (``simulation``)."""
 
 from .engine import Engine, SimulationError, State, initial_state
-from .simulation import Run, simulate
+from .simulation import Run, RunInterrupted, simulate
 
-__all__ = ["Engine", "Run", "SimulationError", "State", "initial_state", "simulate"]
+__all__ = ["Engine", "Run", "RunInterrupted", "SimulationError", "State", "initial_state", "simulate"]

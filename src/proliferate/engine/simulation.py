@@ -9,7 +9,10 @@ Files of a run writing ``OUT.nc``:
 
 Killed at any moment, the same command resumes from the last checkpoint; since the
 dynamics are deterministic (counter-based randomness, thread-independent sums) the
-final file is byte-identical to that of an uninterrupted run.
+final file is byte-identical to that of an uninterrupted run.  Stopped by SIGTERM (a
+batch system's time limit) or SIGINT (Ctrl-C), a run writes a checkpoint at the next
+frame and exits (``RunInterrupted``), so nothing since the last checkpoint is lost; a
+second signal acts at once.
 """
 
 import glob
@@ -17,6 +20,7 @@ import hashlib
 import logging
 import os
 import shutil
+import signal
 import subprocess
 import time
 
@@ -32,6 +36,44 @@ from .model import C_STEPS, COUNTERS
 from .engine import Engine, SimulationError, State, initial_state
 
 log = logging.getLogger("proliferate")
+
+STOP_SIGNALS = (signal.SIGTERM, signal.SIGINT)
+
+
+class RunInterrupted(SimulationError):
+    """Stopped by a signal; a checkpoint was written, the same command resumes."""
+
+    def __init__(self, message, signum):
+        super().__init__(message)
+        self.signum = signum
+
+
+class _StopOnSignal:
+    """While active, SIGTERM and SIGINT only set ``received``: the run stops at the next
+    frame, where its state can be checkpointed whole.  The first signal puts the previous
+    handler back, so a second one acts at once.  Outside the main thread (where Python
+    cannot take signals) it does nothing."""
+
+    def __init__(self):
+        self.received = None
+        self._previous = {}
+
+    def _handle(self, signum, _frame):
+        self.received = signum
+        signal.signal(signum, self._previous.get(signum, signal.SIG_DFL))
+
+    def __enter__(self):
+        try:
+            for sig in STOP_SIGNALS:
+                self._previous[sig] = signal.signal(sig, self._handle)
+        except ValueError:  # not the main thread
+            self._previous.clear()
+        return self
+
+    def __exit__(self, *exc):
+        for sig, handler in self._previous.items():
+            signal.signal(sig, handler)
+        return False
 
 
 def _git_commit():
@@ -195,23 +237,31 @@ class Run:
         last_progress = last_ckpt = wall0
         sim0, steps0 = st.t, self.counters[C_STEPS]
         work0 = 0.0
-        while k < self.n_frames - 1:
-            status, ii, jj, val, work = self.engine.advance(st, (k + 1) * interval)
-            work0 += work
-            if status != D.OK:
-                msg = self.engine.error_message(status, st, ii, jj, val)
-                log.error(msg)
-                self._assemble(complete=False, error=msg)
-                raise SimulationError(msg)
-            k += 1
-            self._buffer.append(self._frame(st, k))
-            now = time.monotonic()
-            if now - last_progress >= cfg["progress_interval"] or k == self.n_frames - 1:
-                self._progress(st, k, now - wall0, st.t - sim0, self.counters[C_STEPS] - steps0, work0)
-                last_progress = now
-            if now - last_ckpt >= cfg["checkpoint_interval"] and k < self.n_frames - 1:
-                self._checkpoint(st, k)
-                last_ckpt = time.monotonic()
+        with _StopOnSignal() as stop:
+            while k < self.n_frames - 1:
+                status, ii, jj, val, work = self.engine.advance(st, (k + 1) * interval)
+                work0 += work
+                if status != D.OK:
+                    msg = self.engine.error_message(status, st, ii, jj, val)
+                    log.error(msg)
+                    self._assemble(complete=False, error=msg)
+                    raise SimulationError(msg)
+                k += 1
+                self._buffer.append(self._frame(st, k))
+                now = time.monotonic()
+                if now - last_progress >= cfg["progress_interval"] or k == self.n_frames - 1:
+                    self._progress(st, k, now - wall0, st.t - sim0, self.counters[C_STEPS] - steps0, work0)
+                    last_progress = now
+                if stop.received is not None and k < self.n_frames - 1:
+                    self._checkpoint(st, k)
+                    name = signal.Signals(stop.received).name
+                    msg = (f"interrupted by {name} at t = {st.t:.4g} (frame {k}/{self.n_frames - 1}); "
+                           f"checkpoint written to {self.parts}: the same command resumes")
+                    log.warning(msg)
+                    raise RunInterrupted(msg, stop.received)
+                if now - last_ckpt >= cfg["checkpoint_interval"] and k < self.n_frames - 1:
+                    self._checkpoint(st, k)
+                    last_ckpt = time.monotonic()
         self._assemble(complete=True)
         return self.out
 
