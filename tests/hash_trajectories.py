@@ -1,7 +1,9 @@
 """Fingerprints of a small grid of trajectories, to prove a change keeps results.
 
-Run: python tests/hash_trajectories.py OUTDIR [--rehash]   (a minute or two on 2 cores;
---rehash fingerprints the files already in OUTDIR instead of simulating)
+Run: python tests/hash_trajectories.py OUTDIR [--rehash] [--set KEY=VALUE ...]   (a minute
+or two on 2 cores; --rehash fingerprints the files already in OUTDIR instead of
+simulating; --set overrides a key in every run, e.g. an old default, to show that a
+change of default is all that moved the numbers)
 Simulates both shapes in every domain (periodic channel, walled channel, disk) and in
 the CI config's channel and disk, then prints one line per run: the sha256 of every
 variable's bytes and of the attributes that carry results (config, counters), leaving
@@ -55,7 +57,7 @@ def fingerprint(path):
     return " ".join(f"{k}={h.hexdigest()[:16]}" for k, h in hashes.items())
 
 
-def main(outdir, rehash=False):
+def main(outdir, rehash=False, overrides=None):
     from proliferate.engine import simulate
 
     os.makedirs(outdir, exist_ok=True)
@@ -66,9 +68,13 @@ def main(outdir, rehash=False):
         path = os.path.join(outdir, f"{name}.nc")
         if os.path.exists(path):
             os.remove(path)
-        simulate(dict(cfg, progress_interval=1e9), path)
+        simulate(dict(cfg, progress_interval=1e9, **(overrides or {})), path)
         print(f"{name} {fingerprint(path)}", flush=True)
 
 
 if __name__ == "__main__":
-    main(sys.argv[1], rehash="--rehash" in sys.argv[2:])
+    from proliferate.config import parse_set
+
+    args = sys.argv[2:]
+    sets = [args[i + 1] for i, a in enumerate(args) if a == "--set"]
+    main(sys.argv[1], rehash="--rehash" in args, overrides=parse_set(sets))
