@@ -145,6 +145,9 @@ def validate(cfg):
         contact_smoothing(out["rod_contact_point"], out["rod_contact_smoothing"])
     except ValueError as err:
         raise ConfigError(f"config keys 'rod_contact_point'/'rod_contact_smoothing': {err}") from None
+    if out["ellipse_onset_chord"] > 0.0 and out["shape"] == "ellipse" and out["channel_walls"]:
+        raise ConfigError("config keys 'ellipse_onset_chord'/'channel_walls': the onset ramp acts on pair "
+                          "contacts only, not on walls; set ellipse_onset_chord: 0 or channel_walls: false")
     _check_domain(out)
     return out
 

@@ -12,14 +12,15 @@ from ..config import validate
 from ..engine.model import build, new_work
 from ..engine.neighbours import candidate_pairs, point_grid
 from ..shapes import PAIR_NONE, growth_progress
+from ..shapes import rod as rod_shape
 
 
 def contact_model(shape, a_d):
     """The engine's model of a run of this shape and a_d, reduced to deciding contact:
-    unit stiffness and friction, the force at the load centroid (the kind of a pair
-    does not depend on either)."""
+    unit stiffness and friction; rods' force at the load centroid, ellipses' chord law
+    without an onset ramp (the kind of a pair depends on neither)."""
     model, _grid = build(validate(dict(shape=shape, aspect=float(a_d), geometry="colony")))
-    return model._replace(stiffness=1.0, friction=1.0, smoothing=1.0)
+    return model._replace(stiffness=1.0, friction=1.0, smoothing=1.0 if model.shape == rod_shape.CODE else 0.0)
 
 
 def frame_contacts(x, y, theta, length, shape, a_d, period_x=None):

@@ -34,7 +34,6 @@ from .._numba import jit
 from . import dynamics as D
 from .energy import contact_energy, kinetic_term
 from .jacobian import block_solve, csr_matvec, force_jacobian, hessian_matrix, potential_hessian, system_matrix
-from ..shapes import rod as rod_shape
 from .stepper import PoseStepper, mobilities
 
 
@@ -150,9 +149,9 @@ class ImplicitStepper(PoseStepper):
         cfg = engine.cfg
         self.tol = float(cfg["implicit_tol"])
         self.max_newton = int(cfg["implicit_max_newton"])
-        # the incremental potential is a merit function only for conservative laws
-        # (ellipses always; rods with the unsmoothed closest-point rule)
-        self.conservative = self.model.shape != rod_shape.CODE or self.model.smoothing == 0.0
+        # the incremental potential is a merit function only for conservative laws: rods'
+        # unsmoothed closest-point rule, ellipses' chord law without an onset ramp
+        self.conservative = self.model.smoothing == 0.0
         self.energy_evaluations = 0
         self.jacobians = 0
         self.trace = []  # incremental potential of each Newton iterate of the last solve

@@ -22,7 +22,8 @@ INTEGRATORS = {"euler": EULER, "heun": HEUN, "implicit": IMPLICIT, "rkc": RKC}
 Model = namedtuple("Model", (
     "shape",         # Shape.code
     "a_d", "width", "rc", "stiffness", "friction",
-    "smoothing",     # rods: contact point rule, 0 closest points ... 1 load centroid
+    "smoothing",     # rods: contact point rule, 0 closest points ... 1 load centroid;
+                     # ellipses: the onset chord c_0 (absolute length, 0: the chord law)
     "deep_counter",  # which counter a deep contact of this shape increments
     "integrator", "adaptive", "dx_max", "dt_min", "dt_max", "dt_fixed",
     "seed", "g_min", "g_max", "noise",
@@ -64,6 +65,13 @@ def new_particles(cap):
     return Particles(e(cap), e(cap), e(cap), e(cap), e(cap), np.empty(cap, dtype=np.int64))
 
 
+def _smoothing(cfg, sh, width):
+    """The shape's one regularisation parameter (``Model.smoothing``)."""
+    if sh.name == "ellipse":
+        return float(cfg["ellipse_onset_chord"]) * width
+    return contact_smoothing(cfg["rod_contact_point"], cfg["rod_contact_smoothing"])
+
+
 def build(cfg):
     """(Model, Grid) of a validated config."""
     sh = shape_of(cfg["shape"])
@@ -74,7 +82,7 @@ def build(cfg):
     period = float(dom.period_x or 0.0)
     model = Model(
         shape=int(sh.code), a_d=a_d, width=W, rc=rc, stiffness=effective_stiffness(cfg),
-        friction=float(cfg["friction"]), smoothing=contact_smoothing(cfg["rod_contact_point"], cfg["rod_contact_smoothing"]),
+        friction=float(cfg["friction"]), smoothing=_smoothing(cfg, sh, W),
         deep_counter=int(COUNTERS.index(sh.deep_counter)),
         integrator=int(INTEGRATORS[cfg["integrator"]]), adaptive=cfg["step_control"] == "adaptive",
         dx_max=float(cfg["dx_max"]), dt_min=float(cfg["dt_min"]), dt_max=float(cfg["dt_max"]),

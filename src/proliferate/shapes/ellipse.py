@@ -16,6 +16,7 @@ CODE = 1
 
 PARAMETERS = {
     "ellipse_stiffness": P(450.0, float, "chord-law stiffness k_e, force per chord length (largest overlap <= 0.1 W in the default channel; docs/model.md)", minimum=0.0, exclusive_minimum=True, ours=True),
+    "ellipse_onset_chord": P(0.0, float, "chords shorter than this multiple of W carry k_e |c| (|c| / c_0), not k_e |c|: the force then ramps in like the overlap instead of its square root, so first touch is not infinitely stiff (0: the chord law as written; for rkc; not a gradient, so implicit uses its residual solver; not with channel_walls; docs/model.md)", minimum=0.0, maximum=1.0, ours=True),
     "max_chord": P(2.0, float, "stop if an ellipse contact's chord exceeds this multiple of W", minimum=0.0, exclusive_minimum=True),
 }
 
@@ -44,13 +45,19 @@ def body(length, width, rc):
 @jit()
 def pair(x1, y1, c1, s1, a1, b1, x2, y2, c2, s2, a2, b2, rc, stiffness, smoothing, roots, entering):
     """Chord-law contact of two ellipses: (fx, fy, tau1, tau2, cx, cy, total chord,
-    kind); deep when one is contained in the other."""
+    kind); deep when one is contained in the other.  ``smoothing`` is the onset chord
+    ``c_0`` (an absolute length, 0 for the chord law as written): a shorter total chord
+    carries ``|c| / c_0`` of the chord law's force and torques, so near first touch the
+    force grows like the chord squared, i.e. like the overlap depth."""
     fx, fy, t1, t2, cx, cy, h, ek, npts = ellipse_pair_force(
         x1, y1, c1, s1, a1, b1, x2, y2, c2, s2, a2, b2, stiffness, roots, entering,
     )
     kind = PAIR_NONE
     if ek == CROSSING:
         kind = PAIR_CROSSING4 if npts == 4 else PAIR_CONTACT
+        if h < smoothing:
+            ramp = h / smoothing
+            fx, fy, t1, t2 = fx * ramp, fy * ramp, t1 * ramp, t2 * ramp
     elif ek != 0:
         kind = PAIR_DEEP
     return fx, fy, t1, t2, cx, cy, h, kind
