@@ -205,7 +205,7 @@ def help_table():
 
 
 def markdown_table():
-    """The parameter reference of docs/model.md (a test keeps the two in step)."""
+    """The configuration reference of README.md (a test keeps the two in step)."""
     rows = ["| key | default | unit | allowed | meaning |", "|---|---|---|---|---|"]
     for key, p in PARAMETERS.items():
         if p.choices:
@@ -218,7 +218,8 @@ def markdown_table():
             allowed = ", ".join(x for x in (lo, hi) if x)
         default = str(p.default).lower() if isinstance(p.default, bool) else p.default
         mark = " **(ours)**" if p.ours else ""
-        rows.append(f"| `{key}` | `{default}` | {p.unit} | {allowed} | {p.help}{mark} |")
+        meaning = p.help.replace("|", "\\|")  # a bare | would end the table cell
+        rows.append(f"| `{key}` | `{default}` | {p.unit} | {allowed} | {meaning}{mark} |")
     return "\n".join(rows)
 
 
