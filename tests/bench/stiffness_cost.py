@@ -25,7 +25,8 @@ from rkc_vs_euler import measure  # noqa: E402
 from proliferate.shapes import shape as shape_of  # noqa: E402
 from proliferate.config import validate  # noqa: E402
 
-SCENES = (("rod", 4.0, {"rod_contact_smoothing": 0.1}), ("rod", 4.0, {}), ("ellipse", 2.0, {}))
+SCENES = (("rod", 4.0, {"rod_contact_smoothing": 0.1}), ("rod", 4.0, {}), ("ellipse", 2.0, {}),
+          ("ellipse", 2.0, {"ellipse_onset_chord": 0.1}))
 FACTORS = (1.0, 4.0, 16.0, 64.0)
 METHODS = (
     dict(),                                                        # Euler, adaptive (default)
@@ -70,7 +71,7 @@ def table(rows):
         scene = f"{r['shape']} {r['a_d']:g}" + "".join(f", {k} = {v}" for k, v in r["model"].items())
         key = (scene, label(r))
         if r["status"]:
-            out.append(f"| {scene} | {label(r)} | {r['factor']:g} | | | | | {r['message'][:80]} |")
+            out.append(f"| {scene} | {label(r)} | {r['factor']:g} | | | | | {r['message'][:120]} |")
             continue
         evals = r["force_evaluations"] / r["duration"]
         first.setdefault(key, r["seconds_per_unit_time"])
