@@ -90,6 +90,11 @@ def test_a_flagged_run_names_every_bound_it_broke():
     ov["n_deep"].loc[dict(geometry="disk", shape="ellipse", a_d=1.0)] = 2
     assert C.breaches(ov, "disk", "ellipse", 1.0) == ["median at the centre 0.03 W > 0.02 W", "largest 0.145 W > 0.1 W",
                                                       "2 deep contacts"]
+    # with the counts of the overlap study: how many contacts, how many with a newborn
+    for name, value in (("n_contacts", 40000), ("n_beyond_largest", 2), ("n_beyond_largest_newborn", 1)):
+        ov[name] = xr.full_like(ov["overlap_ok"], value)
+    assert C.breaches(ov, "disk", "ellipse", 1.0)[1] == ("largest 0.145 W > 0.1 W in 2 of 40000 contacts, "
+                                                         "1 with a partner just born")
     # flagged at study time, inside the bounds these attributes state: it says only that
     ov = _overlap(bad=[("channel", "rod", 2.0)])
     ov.attrs["largest_bound"] = 0.2

@@ -334,6 +334,14 @@ def test_overlap_study_orders_its_statistics_and_flags_runs_outside_the_criterio
         assert v["n_contacts_centre"] > 0 and v["n_frames"] > 1
         assert 0 < v["overlap_median"] <= v["overlap_p95"] <= v["overlap_max_centre"] <= v["overlap_max"]
         assert v["overlap_ok"] == int(v["overlap_median"] <= 0.02 and v["overlap_max"] <= 0.10 and v["n_deep"] == 0)
+        assert v["n_contacts"] >= v["n_contacts_centre"]
+        assert (v["n_beyond_largest"] > 0) == (v["overlap_max"] > 0.10)
+        # the count of contacts beyond the bound on the largest: none at the largest itself,
+        # at least one just below it, never more than the contacts; those with a newborn among them
+        assert overlap_statistics(p, 3.0, 2.0, largest_bound=v["overlap_max"])["n_beyond_largest"] == 0
+        below = overlap_statistics(p, 3.0, 2.0, largest_bound=0.5 * v["overlap_max"])
+        assert 1 <= int(below["n_beyond_largest"]) <= v["n_contacts"]
+        assert 0 <= int(below["n_beyond_largest_newborn"]) <= int(below["n_beyond_largest"])
         out = tmp_path / f"{shape}_{geometry}.nc"
         # the rod channel run judged by a median bound below its own median: flagged
         strict = (shape, geometry) == ("rod", "channel")

@@ -583,7 +583,11 @@ def breaches(overlap, geometry, shape, a_d):
         if name in run and bound is not None:
             worst = float(run[name].max())
             if worst > bound:
-                out.append(f"{label} {worst:.3g} W > {bound:g} W")
+                text = f"{label} {worst:.3g} W > {bound:g} W"
+                if name == "overlap_max" and "n_beyond_largest" in run:  # how many, and how many just born
+                    text += (f" in {int(run['n_beyond_largest'].sum())} of {int(run['n_contacts'].sum())} contacts, "
+                             f"{int(run['n_beyond_largest_newborn'].sum())} with a partner just born")
+                out.append(text)
     if "n_deep" in run and float(run["n_deep"].max()) > 0:
         out.append(f"{int(run['n_deep'].max())} deep contacts")
     return out or ["overlap_ok = 0"]

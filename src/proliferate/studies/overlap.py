@@ -19,6 +19,10 @@ from .common import run_identity, steady_frames
 
 MEDIAN_BOUND = 0.02
 LARGEST_BOUND = 0.10
+# a contact with a partner younger than this (growth progress g) is counted apart:
+# an ellipse's daughters stand up to 0.067 W out of their mother's outline at birth
+# (MODEL.md's division rule), an overlap no stiffness removes
+NEWBORN_G = 0.05
 
 
 def study(traj, t_min, band, median_bound=MEDIAN_BOUND, largest_bound=LARGEST_BOUND):
@@ -27,7 +31,7 @@ def study(traj, t_min, band, median_bound=MEDIAN_BOUND, largest_bound=LARGEST_BO
     dom = domain(cfg)
     sh = shape_of(cfg["shape"])
     W, _rc = sh.sizes(cfg["aspect"])
-    centre, everywhere, measures = [], [], []
+    centre, everywhere, measures, youngest = [], [], [], []
     kinds = {PAIR_DEEP: 0, PAIR_CROSSING4: 0}
     frames = steady_frames(traj, t_min)
     for _t, f in frames:
@@ -36,12 +40,16 @@ def study(traj, t_min, band, median_bound=MEDIAN_BOUND, largest_bound=LARGEST_BO
         centre.append(depth[dom.centre_mask(c["cx"], c["cy"], band)])
         everywhere.append(depth)
         measures.append(c["measure"] / W)
+        g = np.asarray(f["g"], dtype=float)
+        youngest.append(np.minimum(g[c["i"]], g[c["j"]]))
         for k in kinds:
             kinds[k] += int(np.count_nonzero(c["kind"] == k))
     centre = np.concatenate(centre)
     centre = centre[np.isfinite(centre)]
     everywhere = np.concatenate(everywhere)
     measures = np.concatenate(measures)
+    youngest = np.concatenate(youngest)
+    beyond = np.isfinite(everywhere) & (everywhere > largest_bound)
 
     def stat(fn, values):
         return float(fn(values)) if len(values) else np.nan
@@ -59,6 +67,9 @@ def study(traj, t_min, band, median_bound=MEDIAN_BOUND, largest_bound=LARGEST_BO
         "overlap_max": ((), largest, {**u, "long_name": "largest overlap depth anywhere"}),
         "measure_max": ((), stat(np.max, measures), {**u, "long_name": f"largest contact measure anywhere ({sh.contact_measure}, bounded by {sh.contact_measure_key})"}),
         "n_contacts_centre": ((), int(len(centre)), {"units": "1", "long_name": f"contacts {region}, summed over the frames"}),
+        "n_contacts": ((), int(np.count_nonzero(np.isfinite(everywhere))), {"units": "1", "long_name": "contacts with a depth anywhere, summed over the frames"}),
+        "n_beyond_largest": ((), int(np.count_nonzero(beyond)), {"units": "1", "long_name": f"contacts deeper than {largest_bound:g} W anywhere, summed over the frames"}),
+        "n_beyond_largest_newborn": ((), int(np.count_nonzero(beyond & (youngest < NEWBORN_G))), {"units": "1", "long_name": f"of those, contacts with a partner of growth progress g < {NEWBORN_G:g} (just born)"}),
         "n_deep": ((), deep, {"units": "1", "long_name": f"deep contacts ({sh.deep_counter[2:].replace('_', ' ')}), summed over the frames"}),
         "n_crossing4": ((), kinds[PAIR_CROSSING4], {"units": "1", "long_name": "four-point crossings (ellipses), summed over the frames"}),
         "n_frames": ((), len(frames), {"units": "1", "long_name": "frames of the statistics window"}),
