@@ -43,7 +43,7 @@ def run_segment(outdir, scene, budget, threads):
         yaml.safe_dump(scene_config(scene), fh)
     out = os.path.join(outdir, f"ellipse_{scene}_ad4_seed0.nc")
     cmd = [sys.executable, "-m", "proliferate.cli", "simulate", "--config", cfg_path, "--out", out,
-           "--threads", str(threads), "--set", "checkpoint_interval=120", "--set", "progress_interval=60"]
+           "--threads", str(threads), "--set", "checkpoint_interval=120", "--set", "progress_interval=0"]  # a line per frame
     log_path = os.path.join(outdir, f"ellipse_{scene}_ad4.log")
     before = resource.getrusage(resource.RUSAGE_CHILDREN)
     t0 = time.time()
