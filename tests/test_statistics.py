@@ -250,7 +250,7 @@ def extreme_channels(tmp_path_factory):
     for shape, a_d in (("rod", 4.0), ("ellipse", 0.5)):
         p = str(d / f"{shape}.nc")
         Run(dict(shape=shape, aspect=a_d, geometry="channel", channel_width=9.0, channel_length=12.0,
-                 t_end=4.5, seed=1), p).run()
+                 t_end=6.5, seed=1), p).run()
         out[shape] = p
     return out
 
@@ -264,16 +264,21 @@ def test_channel_order_has_the_papers_sign_at_the_extreme_aspects(extreme_channe
 def test_channel_stress_profile_is_the_force_balance_parabola(extreme_channels):
     """Force balance on a slab: d sigma_yy / dy = zeta phi v_y with v_y = (dv_y/dy) y, so
     sigma_yy(y) = (zeta phi dv_y/dy / 2) (y^2 - (L/2)^2): the contact virial (forces)
-    against the flow measured from positions and the packing from the outlines."""
+    against the flow measured from positions and the packing from the outlines.  The
+    parabola is the filled channel's: four founders of area ~6 fill its 108 at
+    t ~ ln(18) / Lambda = 4.2, so the window starts at 4.5 (from t = 3, half its frames
+    were of a channel still filling, and the curvature came out 37% low for the ellipses
+    once their stiffness changed)."""
     from proliferate.analysis import particle_areas
     from proliferate.io import read_trajectory
 
+    t_filled = 4.5
     for shape, p in extreme_channels.items():
-        ds = channel_statistics(p, 3.0, 2.0, profile_bins=8)
+        ds = channel_statistics(p, t_filled, 2.0, profile_bins=8)
         traj = read_trajectory(p)
         a_d = traj.config["aspect"]
         phi = np.mean([particle_areas(f["length"], shape, a_d).sum() / (9.0 * 12.0)
-                       for t, f in zip(traj.time, traj.frames) if t >= 3.0])
+                       for t, f in zip(traj.time, traj.frames) if t >= t_filled])
         c2, c1, c0 = np.polyfit(ds.y.values, ds.sigma_yy_profile.values, 2)
         expect = phi * float(ds.dvy_dy_mean) / 2  # zeta = 1
         assert c2 == pytest.approx(expect, rel=0.25), shape
