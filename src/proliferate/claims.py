@@ -573,7 +573,7 @@ def flagged_runs(overlap):
 
 
 def breaches(overlap, geometry, shape, a_d):
-    """Which bound of the overlap criterion a run broke, worst seed first, e.g.
+    """Which bound of the overlap criterion a run broke, at its worst seed, e.g.
     ``largest 0.145 W > 0.1 W``: a flagged run says why it was flagged."""
     run = overlap.sel(geometry=geometry, shape=shape, a_d=a_d)
     out = []
