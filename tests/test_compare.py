@@ -54,3 +54,29 @@ def test_a_seed_a_grid_lacks_is_missing_not_zero():
     near = _per_seed({"disk": dk}, "rod")["disk touching pairs within 10 deg of parallel (fraction)"]
     assert float(near.sel(a_d=0.5, seed=1)) == pytest.approx(5 * 2 / 90.0, rel=1e-12)  # bins at 1, 3, ..., 9 deg
     assert np.isnan(float(near.sel(a_d=1.0, seed=1)))
+
+
+def _packing_and_overlap_run(root, seed, phi, depth, geometry="channel"):
+    name = f"rod_{geometry}_ad2_seed{seed}.nc"
+    attrs = dict(shape="rod", aspect=2.0, seed=seed, geometry=geometry)
+    for sub in ("packing", "overlap"):
+        (root / "stats" / sub).mkdir(parents=True, exist_ok=True)
+    # two order bins holding 1 and 3 boxes: the run's mean is over boxes, not bins
+    pk = xr.Dataset({"n": ("xi", [1.0, 3.0]), "phi_sum": ("xi", [phi, 3 * phi])}, coords={"xi": [0.25, 0.75]})
+    pk.attrs.update(attrs)
+    pk.to_netcdf(root / "stats" / "packing" / name)
+    ov = xr.Dataset({"overlap_median": ((), depth), "overlap_max": ((), 4 * depth)})
+    ov.attrs.update(attrs)
+    ov.to_netcdf(root / "stats" / "overlap" / name)
+
+
+def test_packing_and_overlaps_are_compared_per_geometry(tmp_path):
+    for seed, (phi, depth) in enumerate([(0.90, 0.010), (0.91, 0.011), (0.89, 0.009)]):
+        _packing_and_overlap_run(tmp_path / "a", seed, phi, depth)
+        _packing_and_overlap_run(tmp_path / "b", seed, phi + 0.05, depth)
+    table = compare(str(tmp_path / "a"), str(tmp_path / "b"))
+    rows = {line.split("|")[1].strip(): line for line in table.splitlines() if line.startswith("| channel")}
+    assert "0.9 ± 0.01 (n=3)" in rows["channel mean box packing fraction"]
+    assert "**no**" in rows["channel mean box packing fraction"]  # +0.05 against a spread of 0.01
+    assert rows["channel median overlap at the centre (W)"].endswith("| yes |")
+    assert "0.04 ± 0.004 (n=3)" in rows["channel largest overlap (W)"]

@@ -20,7 +20,7 @@ import sys
 
 import numpy as np
 
-from .aggregate import aggregate_channel, aggregate_disk, aggregate_local_velocity
+from .aggregate import aggregate_channel, aggregate_disk, aggregate_local_velocity, aggregate_runs
 
 
 def _stats(root, pattern):
@@ -38,6 +38,10 @@ def _aggregates(root):
         out["disk"] = aggregate_disk(disk)
     if lv:
         out["local_velocity"] = aggregate_local_velocity(lv)
+    for study in ("packing", "overlap"):  # per run and geometry, not pooled
+        paths = _stats(root, os.path.join(study, "*.nc"))
+        if paths:
+            out[study] = aggregate_runs(paths, by_geometry=True)
     return out
 
 
@@ -58,6 +62,14 @@ def _per_seed(agg, shape):
         out["disk touching pairs within 10 deg of parallel (fraction)"] = (dk["pair_angle_density"].where(near).sum("angle", min_count=1) * width)
         out["disk touching pairs within 10 deg of 90 deg (fraction)"] = (
             dk["pair_angle_density"].where(dk["angle"] >= 80.0).sum("angle", min_count=1) * width)
+    for g in agg["packing"]["geometry"].values if "packing" in agg else ():
+        pk = agg["packing"].sel(shape=shape, geometry=g)
+        n = pk["n"].sum("xi", min_count=1)
+        out[f"{g} mean box packing fraction"] = pk["phi_sum"].sum("xi", min_count=1) / n.where(n > 0)
+    for g in agg["overlap"]["geometry"].values if "overlap" in agg else ():
+        ov = agg["overlap"].sel(shape=shape, geometry=g)
+        out[f"{g} median overlap at the centre (W)"] = ov["overlap_median"]
+        out[f"{g} largest overlap (W)"] = ov["overlap_max"]
     return out
 
 
