@@ -20,31 +20,41 @@ from proliferate.engine.simulation import Run
 from test_implicit import BASE, _advance, _cluster, _poses, _state
 
 
-def _P(s, z):
+def _P(s, z, damping=0.05):
     """Stability polynomial from numpy's Chebyshev series, independently of the engine."""
-    w0, w1, _b, _beta, _c = stage_coefficients(s)
+    w0, w1, _b, _beta, _c = stage_coefficients(s, damping)
     Ts = npcheb.Chebyshev.basis(s)
     return Ts(w0 + w1 * z) / Ts(w0)
 
 
+@pytest.mark.parametrize("damping", [0.05, 1.0, 2.0])
 @pytest.mark.parametrize("s", [1, 2, 3, 5, 10, 40])
-def test_the_stages_apply_the_damped_chebyshev_polynomial(s):
-    beta = stability_bound(s)
+def test_the_stages_apply_the_damped_chebyshev_polynomial(s, damping):
+    beta = stability_bound(s, damping)
     z = np.linspace(-beta, 0.0, 201)
-    y = chebyshev_step(np.ones_like(z), z.copy(), 1.0, s, lambda v, c: z * v)
-    assert np.allclose(y, _P(s, z), rtol=0, atol=1e-10)
+    y = chebyshev_step(np.ones_like(z), z.copy(), 1.0, s, lambda v, c: z * v, damping)
+    assert np.allclose(y, _P(s, z, damping), rtol=0, atol=1e-10)
     assert np.all(np.abs(y) <= 1.0 + 1e-12)  # stable on the whole interval
     h = 1e-5  # first order: P(z) = 1 + z + O(z^2)
-    assert (_P(s, h) - _P(s, -h)) / (2 * h) == pytest.approx(1.0, rel=1e-6)
-    if s >= 2:  # the interval grows like s^2 (Euler: 2)
+    assert (_P(s, h, damping) - _P(s, -h, damping)) / (2 * h) == pytest.approx(1.0, rel=1e-6)
+    if s >= 2:
+        # where T_s oscillates (w0 + w1 z in [-1, 1]) a mode shrinks by at least 1/T_s(w0)
+        # per step: the damping the rkc_damping key buys
+        w0, w1 = stage_coefficients(s, damping)[:2]
+        inside = np.abs(w0 + w1 * z) <= 1.0
+        assert np.abs(y[inside]).max() <= 1.0 / npcheb.Chebyshev.basis(s)(w0) + 1e-12
+    if s >= 2 and damping == 0.05:  # the interval grows like s^2 (Euler: 2)
         assert 1.8 * s * s < beta < 2.0 * s * s
+    if s >= 5 and damping == 1.0:  # more damping, a shorter interval: 1.26 s^2
+        assert 1.2 * s * s < beta < 1.3 * s * s
 
 
 def test_the_stage_count_is_the_smallest_that_is_stable():
-    for dt_rho in (0.5, 3.0, 40.0, 1234.0):
-        s = stages_for(dt_rho, 500)
-        assert stability_bound(s) >= SAFETY * dt_rho
-        assert s == 1 or stability_bound(s - 1) < SAFETY * dt_rho
+    for damping in (0.05, 1.0, 2.0):
+        for dt_rho in (0.5, 3.0, 40.0, 1234.0):
+            s = stages_for(dt_rho, 500, damping)
+            assert stability_bound(s, damping) >= SAFETY * dt_rho
+            assert s == 1 or stability_bound(s - 1, damping) < SAFETY * dt_rho
     assert stages_for(1e9, 7) == 7
 
 

@@ -42,6 +42,7 @@ _GENERAL = {
     "dt_fixed": P(1e-4, float, "fixed step size", "1/<gamma>", minimum=0.0, exclusive_minimum=True, ours=True),
     "step_error": P(1e-3, float, "implicit and rkc: largest local error estimate dt/2 |v(t+dt) - v(t)| of any outline point per step (a length)", "1", minimum=0.0, exclusive_minimum=True, ours=True),
     "implicit_tol": P(1e-5, float, "implicit: Newton converged when every outline point's residual displacement is below this length (a force residual below implicit_tol / (dt mu_t))", "1", minimum=0.0, exclusive_minimum=True, ours=True),
+    "rkc_damping": P(0.05, float, "rkc: damping eta of the Chebyshev polynomial (w0 = 1 + eta/s^2); a larger eta shrinks stiff modes more per step (|P| <= 0.95 at 0.05, 0.46 at 1, 0.27 at 2) for more stages (the stability interval per stage^2 falls from 1.94 to 1.26 and 0.96)", "1", minimum=0.0, exclusive_minimum=True, maximum=10.0, ours=True),
     "rkc_max_stages": P(100, int, "rkc: most stages (force evaluations) per step; a step that needs more for stability is shortened", minimum=1, ours=True),
     "neighbour_skin": P(0.5, float, "implicit and rkc: pair lists are made with bounding circles widened by this many W and reused until some particle moves (plus grows) by half of it; 0 makes a fresh list at every force evaluation (euler and heun always do)", "W", minimum=0.0, ours=True),
     "implicit_max_newton": P(12, int, "implicit: Newton iterations before the step is rejected and halved", minimum=1, ours=True),

@@ -47,7 +47,7 @@ from . import dynamics as D
 from .jacobian import force_jacobian
 from .stepper import PoseStepper, mobilities, outline_speed
 
-DAMPING = 0.05     # the standard choice: |P(z)| <= 1 - damping/3 inside the interval
+DAMPING = 0.05     # the standard choice (the default of rkc_damping): |P(z)| <= 0.95 on the stiff part
 SAFETY = 1.2       # beta(s) >= SAFETY * dt * rho
 RHO_EVERY = 25     # steps between spectral-radius estimates
 RENEW_FRACTION = 0.01  # ... or sooner, once the count has changed by more than this fraction
@@ -93,12 +93,12 @@ def stages_for(dt_rho, max_stages, damping=DAMPING):
     return min(s, max_stages)
 
 
-def chebyshev_step(q, v0, dt, s, velocity):
+def chebyshev_step(q, v0, dt, s, velocity, damping=DAMPING):
     """One s-stage step from q (``v0`` the rate at q and the step's start);
     ``velocity(y, c)`` is the rate of state y at the fraction c of the step.  For
     ``velocity(y, c) = lambda y`` the result is ``P_s(dt lambda) q`` with
     ``P_s(z) = T_s(w0 + w1 z) / T_s(w0)``."""
-    w0, w1, b, _beta, c = stage_coefficients(s)
+    w0, w1, b, _beta, c = stage_coefficients(s, damping)
     prev = q
     cur = q + (w1 / w0) * dt * v0
     for j in range(2, s + 1):
@@ -119,6 +119,9 @@ class ChebyshevStepper(PoseStepper):
     def __init__(self, engine):
         super().__init__(engine)
         self.max_stages = int(engine.cfg["rkc_max_stages"])
+        # not L-stable: a stiff mode shrinks by |P| <= 1/T_s(w0) per step, not to its
+        # equilibrium; more damping shrinks it faster for a shorter interval per stage
+        self.damping = float(engine.cfg["rkc_damping"])
         self.rho = 0.0
         self.rho_age = RHO_EVERY  # estimate at the first step
         self.eigenvector = None
@@ -244,13 +247,14 @@ class ChebyshevStepper(PoseStepper):
         largest contact), sound meaning finite and within the contact bound, plausible no
         outline point moved by more than ``MOTION_FACTOR dt |v0| + MOTION_FLOOR W``; None
         if it needs more than rkc_max_stages."""
-        s = stages_for(dt * self.rho, self.max_stages)
-        if SAFETY * dt * self.rho > stability_bound(s):
+        s = stages_for(dt * self.rho, self.max_stages, self.damping)
+        if SAFETY * dt * self.rho > stability_bound(s, self.damping):
             return None  # needs more stages than allowed: a shorter step
         # each stage sees the lengths of its own time: with the start-of-step lengths the
         # stages relax towards the equilibrium of the old lengths, an error of a full
         # step's growth (8x Euler's on a growing rod cluster)
-        cur = chebyshev_step(qn, v0, dt, s, lambda y, c: self._velocity(n, y, g0 + c * (g1 - g0), w, scratch)[0])
+        cur = chebyshev_step(qn, v0, dt, s, lambda y, c: self._velocity(n, y, g0 + c * (g1 - g0), w, scratch)[0],
+                             self.damping)
         self.stage_count += s
         self.rho_age += 1
         v1, (vmax, _i, worst, _wi, _wj) = self._velocity(n, cur, g1, w, scratch)
