@@ -9,6 +9,11 @@ grid:
   seeds: [0]
 simulation:
   t_end: 14.0
+  # The default max_chord (2 W) stopped the ellipse disk at a_d 8 at t = 7.88 (a chord of
+  # 2.06 W): a stop on the chord, which grows with the flank a contact lies along, not on
+  # the depth the criterion bounds. Raised here so that the run's overlap statistics
+  # (depths) say whether its contacts are valid.
+  max_chord: 4.0
 analysis:
   steady_state_from: 10.0
   centre_band: 3.0
