@@ -133,20 +133,20 @@ def test_run_names_keep_a_d_exactly(workdir, tmp_path):
 
 
 TINY = """grid: {{shape: [rod], aspect: [{aspects}], geometry: [channel], seeds: [0]}}
-simulation: {{t_end: {t_end}, channel_width: 10.0, channel_length: 10.0}}
+simulation: {{t_end: {t_end}, channel_width: 10.0, channel_length: 10.0{extra}}}
 analysis: {{steady_state_from: 0.5, centre_band: {band}, local_velocity_neighbours: 3}}
 """
 
 
 def test_reruns_exactly_what_a_change_affects(workdir, tmp_path):
     cfg = tmp_path / "tiny.yaml"
-    cfg.write_text(TINY.format(aspects="2", t_end=1.0, band=2.0))
+    cfg.write_text(TINY.format(aspects="2", t_end=1.0, band=2.0, extra=""))
     r = subprocess.run(SNAKEMAKE + ["--cores", "2", "--configfile", str(cfg)], cwd=workdir, capture_output=True, text=True)
     assert r.returncode == 0, r.stderr[-3000:]
     assert os.path.exists(os.path.join(workdir, "results/figures/fig2_channel_order_stress.png"))
 
     def planned(**kw):
-        cfg.write_text(TINY.format(**{"aspects": "2", "t_end": 1.0, "band": 2.0, **kw}))
+        cfg.write_text(TINY.format(**{"aspects": "2", "t_end": 1.0, "band": 2.0, "extra": "", **kw}))
         r = _dry(workdir, "--configfile", str(cfg))
         assert r.returncode == 0, r.stderr
         return _jobs(r.stdout)
@@ -158,6 +158,9 @@ def test_reruns_exactly_what_a_change_affects(workdir, tmp_path):
     assert jobs["simulate"] == 1 and jobs["channel_statistics"] == 1 and jobs["aggregate_channel"] == 1
     jobs = planned(t_end=1.2)  # physics: the simulation again
     assert jobs["simulate"] == 1
+    # keys of the other shape and the other domain: a rod channel run does not read them
+    assert planned(extra=", ellipse_stiffness: 900.0, max_chord: 3.0, disk_radius: 40.0") == {}
+    assert planned(extra=", rod_stiffness: 3.4e5")["simulate"] == 1  # its own shape's key does
     # editing the package re-runs the rules that use that part of it, and no others
     def touch(rel):
         with open(os.path.join(workdir, "src", "proliferate", rel), "a") as fh:

@@ -71,6 +71,21 @@ def _gather():
 
 PARAMETERS = _gather()
 
+def keys_of_other_kinds(shape, geometry):
+    """The keys another shape or another domain declares: a run of ``shape`` in
+    ``geometry`` never reads them (its engine fills in their defaults), so the workflow
+    leaves them out of its parameters and changing one re-runs no simulation of another
+    kind (an ellipse key no rod run, a disk key no channel run)."""
+    out = set()
+    for name, sh in shapes.SHAPES.items():
+        if name != shape:
+            out.update(sh.parameters)
+    for name, d in domains.DOMAINS.items():
+        if name != geometry:
+            out.update(d.parameters)
+    return out
+
+
 # Keys that never change the simulated numbers (they may differ between a run and its resume).
 RUNTIME_KEYS = ("checkpoint_interval", "progress_interval", "threads")
 

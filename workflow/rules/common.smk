@@ -4,7 +4,7 @@ import sys
 
 from snakemake.utils import validate as validate_schema
 
-from proliferate.config import PARAMETERS, RUNTIME_KEYS, ConfigError, validate as validate_simulation
+from proliferate.config import PARAMETERS, RUNTIME_KEYS, ConfigError, keys_of_other_kinds, validate as validate_simulation
 from proliferate.speed_accuracy import settings as speed_accuracy_settings
 
 
@@ -177,9 +177,12 @@ def all_figures():
 def simulation_params(**overrides):
     """Every simulation parameter of one run (the config's, then ``overrides``), as
     sorted plain builtins: a params: entry, so that changing any of them re-runs exactly
-    the runs it affects. Runtime keys are left out: never a reason to re-run."""
+    the runs it affects. Left out, never a reason to re-run: runtime keys, and the keys of
+    the other shapes and domains, which the run does not read (its engine records their
+    defaults)."""
     cfg = dict(SIMULATION, **overrides)
-    return {k: cfg[k] for k in sorted(cfg) if k not in RUNTIME_KEYS}
+    other = keys_of_other_kinds(cfg["shape"], cfg["geometry"])
+    return {k: cfg[k] for k in sorted(cfg) if k not in RUNTIME_KEYS and k not in other}
 
 
 def run_config(wildcards):
