@@ -13,16 +13,11 @@ Run: python tests/bench/rkc_damping.py OUT.json [DURATION]   (writes OUT.md too)
      python tests/bench/rkc_damping.py --table OUT.json
 """
 
-import json
 import os
 import sys
 
 sys.path.insert(0, os.path.dirname(__file__))
-from implicit_vs_euler import grown  # noqa: E402
-from rkc_vs_euler import measure  # noqa: E402
-
-from proliferate.config import validate  # noqa: E402
-from proliferate.shapes import shape as shape_of  # noqa: E402
+from stiffness_cost import cli, euler_rows, scene_factor, scene_name, sweep  # noqa: E402
 
 SCENES = (("ellipse", 2.0, {"ellipse_onset_chord": 0.1}), ("ellipse", 2.0, {}),
           ("rod", 4.0, {"rod_contact_smoothing": 0.1}))
@@ -46,22 +41,7 @@ def label(r):
 
 
 def main(path, duration=0.2):
-    rows = []
-    for shape, a_d, model in SCENES:
-        base, st = grown(shape, a_d, extra=model)
-        key = shape_of(shape).stiffness_key
-        k0 = validate(dict(shape=shape, aspect=a_d))[key]
-        for factor in FACTORS:
-            for extra in methods():
-                cfg = dict(base, **extra, **{key: k0 * factor})
-                r = {"shape": shape, "a_d": a_d, "model": model, "factor": factor, "duration": duration,
-                     "integrator": "euler", **extra, **measure(cfg, st, duration)}
-                print(json.dumps({k: v for k, v in r.items() if not k.endswith("_sample_std")}), flush=True)
-                rows.append(r)
-                with open(path, "w") as fh:
-                    json.dump(rows, fh, indent=1)
-    with open(path.rsplit(".", 1)[0] + ".md", "w") as fh:
-        fh.write(table(rows))
+    sweep(path, SCENES, FACTORS, list(methods()), duration, table)
 
 
 def table(rows):
@@ -74,16 +54,13 @@ def table(rows):
            "| scene | stiffness factor | method | force evaluations / unit time | s / unit time | largest contact (W) "
            "| largest contact / Euler's | Q_yy | stress anisotropy | packing fraction | stopped |",
            "|---|---|---|---|---|---|---|---|---|---|---|"]
-    euler = {}
+    euler = euler_rows(rows)
     for r in rows:
-        if not r["status"] and r.get("integrator", "euler") == "euler":
-            euler[(r["shape"], r["a_d"], tuple(r["model"].items()), r["factor"])] = r
-    for r in rows:
-        scene = f"{r['shape']} {r['a_d']:g}" + "".join(f", {k} = {v}" for k, v in r["model"].items())
+        scene = scene_name(r)
         if r["status"]:
             out.append(f"| {scene} | {r['factor']:g} | {label(r)} | | | | | | | | {r['message'][:120]} |")
             continue
-        ref = euler.get((r["shape"], r["a_d"], tuple(r["model"].items()), r["factor"]))
+        ref = euler.get(scene_factor(r))
         cells = []
         for key in OBSERVABLES[1:]:
             if ref is None or ref is r:
@@ -97,9 +74,4 @@ def table(rows):
 
 
 if __name__ == "__main__":
-    if sys.argv[1] == "--table":
-        p = sys.argv[2]
-        with open(p) as fh, open(p.rsplit(".", 1)[0] + ".md", "w") as out:
-            out.write(table(json.load(fh)))
-    else:
-        main(sys.argv[1], *(float(v) for v in sys.argv[2:3]))
+    cli(sys.argv[1:], main, table)

@@ -40,14 +40,16 @@ def label(r):
     return m
 
 
-def main(path, duration=0.2):
+def sweep(path, scenes, factors, methods, duration, table):
+    """Every method at every stiffness factor from each scene's grown state; the rows go
+    to PATH (JSON, rewritten after each) and ``table(rows)`` to PATH's .md."""
     rows = []
-    for shape, a_d, model in SCENES:
+    for shape, a_d, model in scenes:
         base, st = grown(shape, a_d, extra=model)
         key = shape_of(shape).stiffness_key
         k0 = validate(dict(shape=shape, aspect=a_d))[key]
-        for factor in FACTORS:
-            for extra in METHODS:
+        for factor in factors:
+            for extra in methods:
                 cfg = dict(base, **extra, **{key: k0 * factor})
                 r = {"shape": shape, "a_d": a_d, "model": model, "factor": factor, "duration": duration,
                      "integrator": "euler", **extra, **measure(cfg, st, duration)}
@@ -58,6 +60,32 @@ def main(path, duration=0.2):
                     json.dump(rows, fh, indent=1)
     with open(path.rsplit(".", 1)[0] + ".md", "w") as fh:
         fh.write(table(rows))
+
+
+def euler_rows(rows):
+    """Euler's completed row of each (scene, factor): the reference of the others."""
+    return {scene_factor(r): r for r in rows if not r["status"] and r.get("integrator", "euler") == "euler"}
+
+
+def scene_factor(r):
+    return (r["shape"], r["a_d"], tuple(r["model"].items()), r["factor"])
+
+
+def scene_name(r):
+    return f"{r['shape']} {r['a_d']:g}" + "".join(f", {k} = {v}" for k, v in r["model"].items())
+
+
+def cli(argv, main, table):
+    """``OUT.json [DURATION]`` runs the sweep; ``--table OUT.json`` rewrites its markdown."""
+    if argv[0] == "--table":
+        with open(argv[1]) as fh, open(argv[1].rsplit(".", 1)[0] + ".md", "w") as out:
+            out.write(table(json.load(fh)))
+    else:
+        main(argv[0], *(float(v) for v in argv[1:2]))
+
+
+def main(path, duration=0.2):
+    sweep(path, SCENES, FACTORS, METHODS, duration, table)
 
 
 def table(rows):
@@ -71,29 +99,21 @@ def table(rows):
            "| evaluations vs factor 1 | wall time vs factor 1 | largest contact (W, mean over snapshots) "
            "| largest contact / Euler's | stopped |",
            "|---|---|---|---|---|---|---|---|---|---|"]
-    first, euler = {}, {}
+    first, euler = {}, euler_rows(rows)
     for r in rows:
-        if not r["status"] and r.get("integrator", "euler") == "euler":
-            euler[(r["shape"], r["a_d"], tuple(r["model"].items()), r["factor"])] = r["max_overlap"]
-    for r in rows:
-        scene = f"{r['shape']} {r['a_d']:g}" + "".join(f", {k} = {v}" for k, v in r["model"].items())
+        scene = scene_name(r)
         key = (scene, label(r))
         if r["status"]:
             out.append(f"| {scene} | {label(r)} | {r['factor']:g} | | | | | | | {r['message'][:120]} |")
             continue
         evals = r["force_evaluations"] / r["duration"]
         e0, s0 = first.setdefault(key, (evals, r["seconds_per_unit_time"]))
-        ref = euler.get((r["shape"], r["a_d"], tuple(r["model"].items()), r["factor"]))
-        vs_euler = f"{r['max_overlap'] / ref:.2f}" if ref else ""
+        ref = euler.get(scene_factor(r))
+        vs_euler = f"{r['max_overlap'] / ref['max_overlap']:.2f}" if ref else ""
         out.append(f"| {scene} | {label(r)} | {r['factor']:g} | {evals:,.0f} | {r['seconds_per_unit_time']:.2f} | "
                    f"{evals / e0:.2f} | {r['seconds_per_unit_time'] / s0:.2f} | {r['max_overlap']:.4f} | {vs_euler} | |")
     return "\n".join(out) + "\n"
 
 
 if __name__ == "__main__":
-    if sys.argv[1] == "--table":
-        path = sys.argv[2]
-        with open(path) as fh, open(path.rsplit(".", 1)[0] + ".md", "w") as out:
-            out.write(table(json.load(fh)))
-    else:
-        main(sys.argv[1], *(float(v) for v in sys.argv[2:3]))
+    cli(sys.argv[1:], main, table)
