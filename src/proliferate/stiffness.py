@@ -14,6 +14,10 @@ with ``P_centre`` of ``Domain.central_pressure`` (channel ``zeta Lambda (L/2)^2 
 ``zeta Lambda R^2 / 4``) and ``Lambda`` from the growth-rate bounds.  The default disk
 (R = 15) has half the default channel's central pressure.  ``stiffness_scaling: fixed``
 (the default) uses the keys as given.
+
+A shape may also scale its key with the division aspect (``Shape.aspect_stiffness``):
+rods above a_d = 4 by ``sqrt(a_d / 4)``, where their overlaps outgrow the criterion at
+the key's value; 1 for every a_d of the default grid, so those runs are unchanged.
 """
 
 from .domains import domain
@@ -39,5 +43,8 @@ def pressure_factor(cfg):
 
 
 def effective_stiffness(cfg):
-    """The stiffness the engine uses for a validated config."""
-    return float(cfg[shape_of(cfg["shape"]).stiffness_key]) * pressure_factor(cfg)
+    """The stiffness the engine uses for a validated config: the key, times the shape's
+    factor for its division aspect (1 for the default grid's a_d), times the pressure
+    factor."""
+    sh = shape_of(cfg["shape"])
+    return float(cfg[sh.stiffness_key]) * sh.aspect_stiffness(cfg["aspect"]) * pressure_factor(cfg)

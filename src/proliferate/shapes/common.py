@@ -59,6 +59,7 @@ class Shape:
     contact_measure: str  # what the measure is, for messages
     deep_counter: str  # the trajectory counter of its deep contacts
     hexagonal_packing: bool  # how the benchmark lays out a dense scene
+    aspect_stiffness: object  # a_d -> factor on the stiffness key (docs/model.md, *Stiffness*)
 
     def sizes(self, a_d):
         """Fixed width W and corner radius R_c of a run of division aspect a_d."""

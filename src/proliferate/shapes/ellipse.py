@@ -97,9 +97,16 @@ def outline(x, y, theta, length, width, rc=0.0, n=24):
     return np.column_stack([x + c * px - s * py, y + s * px + c * py])
 
 
+def aspect_stiffness(a_d):
+    """Factor on ``ellipse_stiffness``: 1 at every a_d. A flank contact carries a longer
+    side's load, but its radius of curvature grows like a_d^2, and the chord law's depth
+    ``(F/k_e)^2 / (8 rho)`` stays put (median overlaps 0.2% W at a_d 0.25, 0.7% at 2)."""
+    return 1.0
+
+
 SHAPE = Shape(
     name="ellipse", code=CODE, noun="ellipses", corner_radius=corner_radius, body=body, area_of=area,
     outline=outline, parameters=PARAMETERS, stiffness_key="ellipse_stiffness",
     contact_measure_key="max_chord", contact_measure="chord", deep_counter="n_contained",
-    hexagonal_packing=True,
+    hexagonal_packing=True, aspect_stiffness=aspect_stiffness,
 )

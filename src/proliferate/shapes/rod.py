@@ -17,7 +17,7 @@ from .common import PAIR_CONTACT, PAIR_DEEP, PAIR_NONE, Shape
 CODE = 0
 
 PARAMETERS = {
-    "rod_stiffness": P(1.7e5, float, "Hertz prefactor Y of the rod contact law (median overlap <= 2% W at the centre of the default channel, docs/model.md)", minimum=0.0, exclusive_minimum=True, ours=True),
+    "rod_stiffness": P(1.7e5, float, "Hertz prefactor Y of the rod contact law (median overlap <= 2% W at the centre of the default channel; used times sqrt(a_d / 4) above a_d = 4, docs/model.md)", minimum=0.0, exclusive_minimum=True, ours=True),
     "rod_contact_point": P("closest", str, "where a rod contact force acts along near-parallel sides: the closest points of the inner frames (the paper's rule; midpoint only if exactly parallel), or the centroid of the overlap depth (cheaper explicitly, changes the ordered rods' stresses: docs/model.md)", choices=("closest", "load_centroid"), ours=True),
     "rod_contact_smoothing": P(0.0, float, "closest rule only: the force acts at the centroid of the part of a contact whose gap is within this fraction of its depth of the smallest gap (0: the paper's closest points; a near-parallel pair's torque then turns continuous at that scale; 1 would be load_centroid; docs/model.md)", minimum=0.0, maximum=0.999, ours=True),
     "max_overlap": P(0.5, float, "stop if a rod contact's overlap 2R_c - |delta| exceeds this fraction of W", minimum=0.0, exclusive_minimum=True),
@@ -112,9 +112,21 @@ def outline(x, y, theta, length, width, rc, n_arc=6):
     return np.column_stack([x + c * p[:, 0] - s * p[:, 1], y + s * p[:, 0] + c * p[:, 1]])
 
 
+# The stiffness key was chosen at a_d <= 4; longer rods sit deeper at the same pressure
+# (median overlap at the default channel's centre: 0.9% W at a_d 0.5, 1.9% at 4, 2.3% at 8,
+# about a_d^(1/3)), because a side-by-side contact carries the load of a longer side at
+# one point. Hertz's h ~ (F/Y)^(2/3) then keeps the depth with Y ~ a_d^(1/2).
+ASPECT_REFERENCE = 4.0
+
+
+def aspect_stiffness(a_d):
+    """Factor on ``rod_stiffness`` at division aspect a_d: 1 up to 4, sqrt(a_d / 4) above."""
+    return max(1.0, float(a_d) / ASPECT_REFERENCE) ** 0.5
+
+
 SHAPE = Shape(
     name="rod", code=CODE, noun="rods", corner_radius=corner_radius, body=body, area_of=area,
     outline=outline, parameters=PARAMETERS, stiffness_key="rod_stiffness",
     contact_measure_key="max_overlap", contact_measure="overlap", deep_counter="n_frame_penetrations",
-    hexagonal_packing=False,
+    hexagonal_packing=False, aspect_stiffness=aspect_stiffness,
 )
