@@ -71,6 +71,7 @@ def _gather():
 
 PARAMETERS = _gather()
 
+
 def keys_of_other_kinds(shape, geometry):
     """The keys another shape or another domain declares: a run of ``shape`` in
     ``geometry`` never reads them (its engine fills in their defaults), so the workflow
