@@ -1,8 +1,10 @@
 # The full sweep, for a cluster: snakemake --profile profiles/slurm --configfile config/paper.yaml
 # The paper gives no domain sizes; these are ours, chosen so that a 15 x 15 packing box
 # fits many times and the disk is several correlation lengths across (docs/model.md).
-# Scale from the measured default run (README): rods ~10 min, ellipses ~0.5-2 h per run
-# on one core; 2 shapes x 15 a_d x 2 geometries x 5 seeds = 300 runs.
+# 2 shapes x 15 a_d x 2 geometries x 5 seeds = 300 runs. Cost per run at this scale:
+# an a_d = 4 ellipse run takes more than 10 h of one core with Euler (measured in
+# segments, docs/paper_scale.md); rods cost several times less (docs/default_run_cost.md
+# for the default scale).
 grid:
   shape: [rod, ellipse]
   # 1/3 and 2/3 to float precision: the reciprocals of 3 and 1.5 that the paper compares
