@@ -2,7 +2,7 @@
 # The paper gives no domain sizes; these are ours, chosen so that a 15 x 15 packing box
 # fits many times and the disk is several correlation lengths across (docs/model.md).
 # 2 shapes x 15 a_d x 2 geometries x 5 seeds = 300 runs. Cost per run at this scale:
-# an a_d = 4 ellipse run takes more than 10 h of one core with Euler (measured in
+# an a_d = 4 ellipse run needs more than 10 h of one core with Euler (the rate measured in
 # segments, docs/paper_scale.md); rods cost several times less (docs/default_run_cost.md
 # for the default scale).
 grid:
