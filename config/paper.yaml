@@ -21,6 +21,10 @@ simulation:
   # central pressure ~11x (channel) and ~5.6x (disk) the default channel's: contacts
   # stiffened by the same factor keep the overlaps as small (proliferate.stiffness)
   stiffness_scaling: central_pressure
+  # a stop on the chord, not the depth: the ellipse disk at a_d = 8 reached a 2.06 W chord
+  # at t = 7.9 of the default scale (the default stop is 2 W), with every contact of its
+  # statistics window inside the overlap criterion (config/aspect_extremes.yaml, docs/model.md)
+  max_chord: 4.0
   channel_width: 40.0
   channel_length: 100.0
   disk_radius: 50.0
