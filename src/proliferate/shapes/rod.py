@@ -115,7 +115,9 @@ def outline(x, y, theta, length, width, rc, n_arc=6):
 # The stiffness key was chosen at a_d <= 4; longer rods sit deeper at the same pressure
 # (median overlap at the default channel's centre: 0.9% W at a_d 0.5, 1.9% at 4, 2.3% at 8,
 # about a_d^(1/3)), because a side-by-side contact carries the load of a longer side at
-# one point. Hertz's h ~ (F/Y)^(2/3) then keeps the depth with Y ~ a_d^(1/2).
+# one point. Hertz's h ~ (F/Y)^(2/3) would then keep the depth with Y ~ a_d^(1/2); measured
+# (docs/model.md, *Stiffness*), it brings a_d 8 from 2.3% to 2.0% in the channel and from
+# 2.1% to 1.65% in the disk: at the bound, as a_d = 4 itself is, not below it.
 ASPECT_REFERENCE = 4.0
 
 
