@@ -1,5 +1,6 @@
 """The workflow as a user meets it: dry runs, incremental re-runs, config errors."""
 
+import glob
 import os
 import shutil
 import subprocess
@@ -194,3 +195,38 @@ def test_schema_agrees_with_the_parameter_table():
     assert grid["aspect"]["items"]["minimum"] == PARAMETERS["aspect"].minimum
     assert grid["aspect"]["items"]["maximum"] == PARAMETERS["aspect"].maximum
     assert grid["seeds"]["items"]["minimum"] == PARAMETERS["seed"].minimum
+
+
+def _merged(path):
+    """A --configfile as snakemake reads it: merged key by key into config/config.yaml."""
+    import yaml
+    from snakemake.utils import update_config
+
+    with open(os.path.join(ROOT, "config", "config.yaml")) as fh:
+        cfg = yaml.safe_load(fh)
+    with open(path) as fh:
+        update_config(cfg, yaml.safe_load(fh))
+    return cfg
+
+
+SHIPPED_CONFIGS = sorted(glob.glob(os.path.join(ROOT, "config", "*.yaml"))
+                         + glob.glob(os.path.join(ROOT, "tests", "bench", "configs", "*.yaml")))
+
+
+@pytest.mark.parametrize("path", SHIPPED_CONFIGS, ids=os.path.basename)
+def test_every_shipped_config_is_valid_for_every_run_of_its_grid(path):
+    """The configs the docs quote must run as written: the schema, and every run of the
+    grid through proliferate.config (cheaper than a dry run each)."""
+    from snakemake.utils import validate as validate_schema
+
+    from proliferate.config import validate
+
+    cfg = _merged(path)
+    validate_schema(cfg, os.path.join(ROOT, "workflow", "schemas", "config.schema.yaml"))
+    grid = cfg["grid"]
+    for shape in grid["shape"]:
+        for geometry in grid["geometry"]:
+            for aspect in grid["aspect"]:
+                for seed in grid["seeds"]:
+                    validate(dict(cfg.get("simulation") or {}, shape=shape, geometry=geometry,
+                                  aspect=float(aspect), seed=int(seed)))
