@@ -100,7 +100,9 @@ def outline(x, y, theta, length, width, rc=0.0, n=24):
 def aspect_stiffness(a_d):
     """Factor on ``ellipse_stiffness``: 1 at every a_d. A flank contact carries a longer
     side's load, but its radius of curvature grows like a_d^2, and the chord law's depth
-    ``(F/k_e)^2 / (8 rho)`` stays put (median overlaps 0.2% W at a_d 0.25, 0.7% at 2)."""
+    ``(F/k_e)^2 / (8 rho)`` stays put (median overlaps 0.2-0.8% W at a_d 0.25 and 8, 0.7% at
+    2). Tips are sharper at large a_d, so the deepest contacts are not held: the channel at
+    a_d 8 reaches 0.22 W (docs/model.md, *Across the paper's a_d range*)."""
     return 1.0
 
 
