@@ -7,23 +7,21 @@ Run each config of tests/bench/configs/onset_check_*.yaml in its own checkout, t
     python tests/bench/onset_check.py DEFAULT_CHECKOUT RAMP_CHECKOUT > docs/onset_check.md
 """
 
-import csv
 import glob
 import os
 import subprocess
 import sys
 
-from proliferate.studies.compare import compare
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from workflow_cost import benchmark_seconds  # noqa: E402
+
+from proliferate.studies.compare import compare  # noqa: E402
 
 
 def simulation_seconds(checkout):
     """(wall, CPU) seconds of every simulation, by run name."""
-    out = {}
-    for path in sorted(glob.glob(os.path.join(checkout, "benchmarks", "simulate", "*.tsv"))):
-        with open(path) as fh:
-            row = next(csv.DictReader(fh, delimiter="\t"))
-        out[os.path.basename(path)[:-4]] = (float(row["s"]), float(row["cpu_time"]))
-    return out
+    return {os.path.basename(path)[:-4]: benchmark_seconds(path)
+            for path in sorted(glob.glob(os.path.join(checkout, "benchmarks", "simulate", "*.tsv")))}
 
 
 def commit(checkout):
