@@ -27,7 +27,7 @@ def main(pairs):
             traj = read_trajectory(path, require_complete=True)
             ds = overlap.study(traj, 10.0, 3.0)
             v = {k: float(ds[k]) for k in ds.data_vars if ds[k].ndim == 0}
-            k = traj.attrs.get("contact_stiffness", float("nan")) if hasattr(traj, "attrs") else float("nan")
+            k = traj.attrs.get("contact_stiffness", float("nan"))  # older runs did not record it
             out.append(f"| {label} | {os.path.basename(path)[:-3]} | {k:.4g} | {v['overlap_median']:.4f} | "
                        f"{v['overlap_p95']:.4f} | {v['overlap_max']:.4f} | {v['n_beyond_largest']:.0f} "
                        f"({v['n_beyond_largest_newborn']:.0f}) | {v['n_deep']:.0f} | {'yes' if v['overlap_ok'] else '**no**'} |")
