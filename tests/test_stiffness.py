@@ -41,21 +41,20 @@ def test_a_free_colony_cannot_scale_by_pressure():
         validate(dict(geometry="colony", stiffness_scaling="central_pressure"))
 
 
-def test_long_rods_get_a_stiffer_key_and_nothing_else_changes():
-    """Rods above a_d = 4 use rod_stiffness x sqrt(a_d / 4) (their overlaps outgrow the
-    criterion at the key's value); every a_d of the default grid, and every ellipse, use
-    the key as it is, bit for bit."""
+@pytest.mark.parametrize("shape", ["rod", "ellipse"])
+def test_long_particles_get_a_stiffer_key_and_nothing_else_changes(shape):
+    """Above a_d = 4 both shapes use their key x a_d / 4 (their overlaps outgrow the
+    criterion at the key's value); every a_d of the default grid uses the key as it is,
+    bit for bit, so those runs are unchanged."""
+    key = f"{shape}_stiffness"
     for a_d in (0.25, 0.5, 1.0, 2.0, 4.0):
-        cfg = validate(dict(shape="rod", aspect=a_d))
-        assert effective_stiffness(cfg) == cfg["rod_stiffness"]
-    for a_d, factor in ((5.0, 1.25 ** 0.5), (8.0, 2.0 ** 0.5), (16.0, 2.0)):
-        cfg = validate(dict(shape="rod", aspect=a_d))
-        assert effective_stiffness(cfg) == pytest.approx(factor * cfg["rod_stiffness"], rel=1e-15)
+        cfg = validate(dict(shape=shape, aspect=a_d))
+        assert effective_stiffness(cfg) == cfg[key]
+    for a_d, factor in ((5.0, 1.25), (6.0, 1.5), (8.0, 2.0), (16.0, 4.0)):
+        cfg = validate(dict(shape=shape, aspect=a_d))
+        assert effective_stiffness(cfg) == pytest.approx(factor * cfg[key], rel=1e-15)
         model, _grid = build(cfg)
-        assert model.stiffness == pytest.approx(factor * cfg["rod_stiffness"], rel=1e-15)
+        assert model.stiffness == pytest.approx(factor * cfg[key], rel=1e-15)
         # with the pressure scaling on top: the two factors multiply
-        scaled = _cfg(shape="rod", aspect=a_d, geometry="channel", channel_length=60.0)
-        assert effective_stiffness(scaled) == pytest.approx(4.0 * factor * cfg["rod_stiffness"], rel=1e-12)
-    for a_d in (0.25, 4.0, 8.0):
-        cfg = validate(dict(shape="ellipse", aspect=a_d))
-        assert effective_stiffness(cfg) == cfg["ellipse_stiffness"]
+        scaled = _cfg(shape=shape, aspect=a_d, geometry="channel", channel_length=60.0)
+        assert effective_stiffness(scaled) == pytest.approx(4.0 * factor * cfg[key], rel=1e-12)

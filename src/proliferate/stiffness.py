@@ -15,9 +15,10 @@ with ``P_centre`` of ``Domain.central_pressure`` (channel ``zeta Lambda (L/2)^2 
 (R = 15) has half the default channel's central pressure.  ``stiffness_scaling: fixed``
 (the default) uses the keys as given.
 
-A shape may also scale its key with the division aspect (``Shape.aspect_stiffness``):
-rods above a_d = 4 by ``sqrt(a_d / 4)``, where their overlaps outgrow the criterion at
-the key's value; 1 for every a_d of the default grid, so those runs are unchanged.
+Both shapes also scale their key with the division aspect (``Shape.aspect_stiffness``,
+``shapes.common.long_aspect_stiffness``): by ``a_d / 4`` above a_d = 4, where their
+overlaps outgrow the criterion at the key's value; 1 for every a_d of the default grid,
+so those runs are unchanged.
 """
 
 from .domains import domain

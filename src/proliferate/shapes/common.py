@@ -37,6 +37,23 @@ def ensemble_aspect(a_d, mean_g):
     return (1.0 + mean_g) * a_d / 2.0
 
 
+# The stiffness keys were chosen and checked at a_d <= 4 (docs/model.md, *Stiffness*).
+# Above it both shapes' contacts carry more load at the same pressure (a longer side pressed
+# at one point for rods; sharper tips, curvature radius ~ 1/a_d, for ellipses) and their
+# overlaps outgrow the criterion at the key's value (config/aspect_extremes.yaml). Both keys
+# are scaled by a_d / 4 there: linear, because the rods' median depth at a_d 8 answered a
+# stiffer key only like Y^-0.36 (not Hertz's Y^-2/3), so that holding it at its a_d = 4 value
+# takes about Y ~ a_d; the ellipses' tip tail goes like 1/k_e^2 (docs/overlap_tail.md) and
+# needs about 1.5x at a_d 8. Checked at a_d 6 and 8 (docs/aspect_extremes_overlap.md).
+ASPECT_REFERENCE = 4.0
+
+
+def long_aspect_stiffness(a_d):
+    """Factor on a shape's stiffness key at division aspect a_d: 1 up to 4 (every a_d of the
+    default grid, bit for bit), a_d / 4 above."""
+    return max(1.0, float(a_d) / ASPECT_REFERENCE)
+
+
 @dataclasses.dataclass(frozen=True)
 class Shape:
     """One particle shape: its geometry, its kernels and its config keys.

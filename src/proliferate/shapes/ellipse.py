@@ -10,12 +10,12 @@ from ..contacts.ellipse import CROSSING
 from ..contacts.forces import ellipse_pair_force
 from ..contacts.potentials import ellipse_overlap_area, ellipse_wall_energy
 from ..param import Param as P
-from .common import PAIR_CONTACT, PAIR_CROSSING4, PAIR_DEEP, PAIR_NONE, Shape
+from .common import PAIR_CONTACT, PAIR_CROSSING4, PAIR_DEEP, PAIR_NONE, Shape, long_aspect_stiffness
 
 CODE = 1
 
 PARAMETERS = {
-    "ellipse_stiffness": P(450.0, float, "chord-law stiffness k_e, force per chord length (largest overlap <= 0.1 W in the default channel; docs/model.md)", minimum=0.0, exclusive_minimum=True, ours=True),
+    "ellipse_stiffness": P(450.0, float, "chord-law stiffness k_e, force per chord length (largest overlap <= 0.1 W in the default channel; used times a_d / 4 above a_d = 4, docs/model.md)", minimum=0.0, exclusive_minimum=True, ours=True),
     "ellipse_onset_chord": P(0.0, float, "chords shorter than this multiple of W carry k_e |c| (|c| / c_0), not k_e |c|: the force then ramps in like the overlap instead of its square root, so first touch is not infinitely stiff (0: the chord law as written; for rkc; not a gradient, so implicit uses its residual solver; not with channel_walls; docs/model.md)", minimum=0.0, maximum=1.0, ours=True),
     "max_chord": P(2.0, float, "stop if an ellipse contact's chord exceeds this multiple of W (a chord, not a depth: long flanks have long chords at small depths, and a_d = 8 needs about 4; docs/model.md)", minimum=0.0, exclusive_minimum=True),
 }
@@ -97,18 +97,9 @@ def outline(x, y, theta, length, width, rc=0.0, n=24):
     return np.column_stack([x + c * px - s * py, y + s * px + c * py])
 
 
-def aspect_stiffness(a_d):
-    """Factor on ``ellipse_stiffness``: 1 at every a_d. A flank contact carries a longer
-    side's load, but its radius of curvature grows like a_d^2, and the chord law's depth
-    ``(F/k_e)^2 / (8 rho)`` stays put (median overlaps 0.2-0.8% W at a_d 0.25 and 8, 0.7% at
-    2). Tips are sharper at large a_d, so the deepest contacts are not held: the channel at
-    a_d 8 reaches 0.22 W (docs/model.md, *Across the paper's a_d range*)."""
-    return 1.0
-
-
 SHAPE = Shape(
     name="ellipse", code=CODE, noun="ellipses", corner_radius=corner_radius, body=body, area_of=area,
     outline=outline, parameters=PARAMETERS, stiffness_key="ellipse_stiffness",
     contact_measure_key="max_chord", contact_measure="chord", deep_counter="n_contained",
-    hexagonal_packing=True, aspect_stiffness=aspect_stiffness,
+    hexagonal_packing=True, aspect_stiffness=long_aspect_stiffness,
 )

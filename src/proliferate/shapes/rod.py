@@ -12,12 +12,12 @@ from .._numba import jit
 from ..contacts.forces import rod_pair_force
 from ..contacts.potentials import rod_pair_energy, rod_wall_energy
 from ..param import Param as P
-from .common import PAIR_CONTACT, PAIR_DEEP, PAIR_NONE, Shape
+from .common import PAIR_CONTACT, PAIR_DEEP, PAIR_NONE, Shape, long_aspect_stiffness
 
 CODE = 0
 
 PARAMETERS = {
-    "rod_stiffness": P(1.7e5, float, "Hertz prefactor Y of the rod contact law (median overlap <= 2% W at the centre of the default channel; used times sqrt(a_d / 4) above a_d = 4, docs/model.md)", minimum=0.0, exclusive_minimum=True, ours=True),
+    "rod_stiffness": P(1.7e5, float, "Hertz prefactor Y of the rod contact law (median overlap <= 2% W at the centre of the default channel; used times a_d / 4 above a_d = 4, docs/model.md)", minimum=0.0, exclusive_minimum=True, ours=True),
     "rod_contact_point": P("closest", str, "where a rod contact force acts along near-parallel sides: the closest points of the inner frames (the paper's rule; midpoint only if exactly parallel), or the centroid of the overlap depth (cheaper explicitly, changes the ordered rods' stresses: docs/model.md)", choices=("closest", "load_centroid"), ours=True),
     "rod_contact_smoothing": P(0.0, float, "closest rule only: the force acts at the centroid of the part of a contact whose gap is within this fraction of its depth of the smallest gap (0: the paper's closest points; a near-parallel pair's torque then turns continuous at that scale; 1 would be load_centroid; docs/model.md)", minimum=0.0, maximum=0.999, ours=True),
     "max_overlap": P(0.5, float, "stop if a rod contact's overlap 2R_c - |delta| exceeds this fraction of W", minimum=0.0, exclusive_minimum=True),
@@ -112,23 +112,9 @@ def outline(x, y, theta, length, width, rc, n_arc=6):
     return np.column_stack([x + c * p[:, 0] - s * p[:, 1], y + s * p[:, 0] + c * p[:, 1]])
 
 
-# The stiffness key was chosen at a_d <= 4; longer rods sit deeper at the same pressure
-# (median overlap at the default channel's centre: 0.9% W at a_d 0.5, 1.9% at 4, 2.3% at 8,
-# about a_d^(1/3)), because a side-by-side contact carries the load of a longer side at
-# one point. Hertz's h ~ (F/Y)^(2/3) would then keep the depth with Y ~ a_d^(1/2); measured
-# (docs/model.md, *Stiffness*), it brings a_d 8 from 2.3% to 2.0% in the channel and from
-# 2.1% to 1.65% in the disk: at the bound, as a_d = 4 itself is, not below it.
-ASPECT_REFERENCE = 4.0
-
-
-def aspect_stiffness(a_d):
-    """Factor on ``rod_stiffness`` at division aspect a_d: 1 up to 4, sqrt(a_d / 4) above."""
-    return max(1.0, float(a_d) / ASPECT_REFERENCE) ** 0.5
-
-
 SHAPE = Shape(
     name="rod", code=CODE, noun="rods", corner_radius=corner_radius, body=body, area_of=area,
     outline=outline, parameters=PARAMETERS, stiffness_key="rod_stiffness",
     contact_measure_key="max_overlap", contact_measure="overlap", deep_counter="n_frame_penetrations",
-    hexagonal_packing=False, aspect_stiffness=aspect_stiffness,
+    hexagonal_packing=False, aspect_stiffness=long_aspect_stiffness,
 )

@@ -1,7 +1,7 @@
-# The rods' stiffness above a_d = 4 (rod_stiffness x sqrt(a_d / 4), docs/model.md,
-# *Stiffness*), checked where it acts: a_d 8, where the key alone gave a median overlap of
-# 2.3% W in the default channel (config/aspect_extremes.yaml), and a_d 6, which the rule
-# was not derived from (predicted: about 1.9% W). Default scenes and window.
+# The rods' stiffness above a_d = 4 (rod_stiffness x a_d / 4, shapes.common,
+# docs/model.md *Across the paper's a_d range*), checked where it acts: a_d 8, where the key
+# alone gave a median overlap of 2.3% W in the default channel and sqrt(a_d / 4) still 2.04%
+# (config/aspect_extremes.yaml), and a_d 6. Default scenes and window.
 #   snakemake --cores all --configfile tests/bench/configs/rod_aspect_rule.yaml
 grid:
   shape: [rod]
