@@ -101,6 +101,25 @@ def test_a_flagged_run_names_every_bound_it_broke():
     assert C.breaches(ov, "channel", "rod", 2.0) == ["overlap_ok = 0"]
 
 
+def test_settled_and_newborn_contacts_are_held_to_their_own_bounds():
+    """Aggregates with the split: a newborn contact past 0.1 W but inside its bound (0.1 W
+    plus the birth protrusion) breaks nothing; past it, or a settled contact past 0.1 W,
+    is named with its own bound."""
+    ov = _overlap(bad=[("channel", "ellipse", 2.0)])
+    ov["overlap_max_settled"] = xr.full_like(ov["overlap_median"], 0.06)
+    ov["overlap_max_newborn"] = xr.full_like(ov["overlap_median"], 0.15)
+    ov["newborn_bound"] = xr.full_like(ov["overlap_median"], 0.19)
+    ov.attrs["newborn_g"] = 0.05
+    assert C.breaches(ov, "channel", "ellipse", 2.0) == ["overlap_ok = 0"]
+    ov["overlap_max_newborn"].loc[dict(geometry="channel", shape="ellipse", a_d=2.0)] = 0.21
+    assert C.breaches(ov, "channel", "ellipse", 2.0) == ["largest with a partner just born 0.21 W > 0.19 W"]
+    ov["overlap_max_settled"].loc[dict(geometry="channel", shape="ellipse", a_d=2.0)] = 0.12
+    assert C.breaches(ov, "channel", "ellipse", 2.0)[0] == "largest between settled particles 0.12 W > 0.1 W"
+    text = C.report_markdown({"overlap": ov})
+    assert "with a partner just born (g < 0.05) at most 0.1 W plus" in text
+    assert "largest depth between settled particles 0.1200 W, with a partner just born 0.2100 W" in text
+
+
 def test_report_has_one_row_per_claim_and_survives_missing_aggregates():
     text = C.report_markdown({"channel": _channel(_q_sign), "overlap": _overlap()})
     table = [line for line in text.splitlines() if line.startswith("| ") and not line.startswith("| figure")]

@@ -108,3 +108,47 @@ def test_ellipse_lens_of_a_deep_overlap():
     assert len(c["i"]) == 1 and c["kind"][0] == PAIR_CONTACT
     lens = _ellipse(x[0], y[0], th[0], L[0], W).intersection(_ellipse(x[1], y[1], th[1], L[1], W)).area
     assert c["depth"][0] * c["measure"][0] / 1.5 == pytest.approx(lens, rel=2e-3)
+
+
+def _daughter_and_mother(shape, a_d, n=8192):
+    """Polygons of a mother at division (g = 1) and of one daughter as MODEL.md's division
+    places it (half the length, at +L/4 along the axis), axis along x."""
+    sh = shape_of(shape)
+    W, rc = sh.sizes(a_d)
+    L = a_d * W  # L(g = 1) = (1 + g) a_d W / 2
+    if shape == "ellipse":
+        return _ellipse(0.25 * L, 0.0, 0.0, 0.5 * L, W, n), _ellipse(0.0, 0.0, 0.0, L, W, n), W
+    outline = sh.outline
+    return (Polygon(outline(0.25 * L, 0.0, 0.0, 0.5 * L, W, rc, n_arc=n // 4)),
+            Polygon(outline(0.0, 0.0, 0.0, L, W, rc, n_arc=n // 4)), W)
+
+
+@pytest.mark.parametrize("a_d", [0.25, 0.5, 1.0, 2.0, 4.0, 8.0])
+def test_ellipse_birth_protrusion_matches_polygons(a_d):
+    """How far a daughter stands out of her mother: the largest distance of the part of
+    the daughter's polygon outside the mother's polygon to the mother's outline."""
+    daughter, mother, W = _daughter_and_mother("ellipse", a_d)
+    outside = daughter.difference(mother)
+    reference = max(mother.exterior.distance(Point(xy)) for xy in shapely.get_coordinates(outside))
+    assert shape_of("ellipse").birth_protrusion(a_d) == pytest.approx(reference / W, abs=2e-4)
+
+
+def test_ellipse_birth_protrusion_analytic_limits():
+    """a_d = 1: a circle of radius W/2 and a daughter with semi-axes W/4, W/2 at W/4; the
+    daughter's farthest point is W/sqrt(3) from the centre, so 1/sqrt(3) - 1/2. Long
+    ellipses: the mother's outline turns flat, and the distance tends to the largest gap
+    across the axis, (2 sqrt(u(1-u)) - sqrt(1-u^2)) / 2 over u = x / (L/2)."""
+    import scipy.optimize
+    protrusion = shape_of("ellipse").birth_protrusion
+    assert protrusion(1.0) == pytest.approx(1 / np.sqrt(3) - 0.5, abs=1e-6)
+    gap = scipy.optimize.minimize_scalar(lambda u: -(2 * np.sqrt(u * (1 - u)) - np.sqrt(1 - u * u)) / 2,
+                                         bounds=(0.5, 0.99), method="bounded", options={"xatol": 1e-10})
+    assert protrusion(400.0) == pytest.approx(-gap.fun, abs=1e-4)
+    assert protrusion(8.0) < protrusion(400.0)  # the tilted outline: below the gap across
+
+
+@pytest.mark.parametrize("a_d", [0.25, 0.5, 1.0, 2.0, 4.0, 8.0])
+def test_rod_daughters_lie_inside_their_mother(a_d):
+    daughter, mother, W = _daughter_and_mother("rod", a_d)
+    assert daughter.difference(mother).area < 1e-6 * daughter.area
+    assert shape_of("rod").birth_protrusion(a_d) == 0.0

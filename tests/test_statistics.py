@@ -6,6 +6,7 @@ import xarray as xr
 
 from proliferate.engine.simulation import Run
 from proliferate.io import read_trajectory
+from proliferate.shapes import shape as shape_of
 from proliferate.studies import channel, disk, local_velocity, overlap, packing
 from proliferate.studies.aggregate import (
     aggregate_channel, aggregate_disk, aggregate_local_velocity, aggregate_overlap, aggregate_packing, aggregate_snapshots,
@@ -329,6 +330,20 @@ def test_runs_of_different_growth_laws_are_not_pooled(runs, tmp_path):
         aggregate_local_velocity(paths)
 
 
+def test_newborn_bound_is_the_plain_bound_plus_the_birth_protrusion():
+    """Rods' daughters lie inside their mother: no allowance. Ellipses': the protrusion at
+    the run's a_d. With a division angle kick the daughters are elsewhere: no allowance."""
+    from proliferate.config import validate
+
+    assert overlap.newborn_largest_bound(validate(dict(shape="rod", aspect=4.0))) == 0.10
+    for a_d in (0.5, 2.0, 8.0):
+        cfg = validate(dict(shape="ellipse", aspect=a_d))
+        assert overlap.newborn_largest_bound(cfg) == 0.10 + shape_of("ellipse").birth_protrusion(a_d)
+        assert 0.04 < shape_of("ellipse").birth_protrusion(a_d) < 0.11
+    kicked = validate(dict(shape="ellipse", aspect=2.0, division_angle_noise=0.05))
+    assert overlap.newborn_largest_bound(kicked) == 0.10
+
+
 def test_overlap_study_orders_its_statistics_and_flags_runs_outside_the_criterion(runs, tmp_path):
     """Median <= p95 <= largest at the centre <= largest anywhere; a run is flagged
     exactly when a bound is broken, and the aggregate names it."""
@@ -338,7 +353,14 @@ def test_overlap_study_orders_its_statistics_and_flags_runs_outside_the_criterio
         v = {k: float(ds[k]) for k in ds.data_vars}
         assert v["n_contacts_centre"] > 0 and v["n_frames"] > 1
         assert 0 < v["overlap_median"] <= v["overlap_p95"] <= v["overlap_max_centre"] <= v["overlap_max"]
-        assert v["overlap_ok"] == int(v["overlap_median"] <= 0.02 and v["overlap_max"] <= 0.10 and v["n_deep"] == 0)
+        # the largest anywhere is that of the settled contacts or of those with a newborn
+        # partner, and each is held to its own bound: 0.1 W, and 0.1 W plus the shape's
+        # birth protrusion (none for rods)
+        assert v["overlap_max"] == np.nanmax([v["overlap_max_settled"], v["overlap_max_newborn"]])
+        protrusion = {"rod": 0.0, "ellipse": shape_of("ellipse").birth_protrusion(2.0)}[shape]
+        assert v["newborn_bound"] == pytest.approx(0.10 + protrusion, rel=1e-12)
+        assert v["overlap_ok"] == int(v["overlap_median"] <= 0.02 and not v["overlap_max_settled"] > 0.10
+                                      and not v["overlap_max_newborn"] > v["newborn_bound"] and v["n_deep"] == 0)
         assert v["n_contacts"] >= v["n_contacts_centre"]
         assert (v["n_beyond_largest"] > 0) == (v["overlap_max"] > 0.10)
         # the count of contacts beyond the bound on the largest: none at the largest itself,
@@ -354,6 +376,8 @@ def test_overlap_study_orders_its_statistics_and_flags_runs_outside_the_criterio
         overlap_statistics(p, 3.0, 2.0, median_bound=bound).to_netcdf(out)
         paths.append(str(out))
     agg = aggregate_overlap(paths)
+    for name in ("overlap_max_settled", "overlap_max_newborn", "newborn_bound"):
+        assert name in agg
     assert agg["overlap_ok"].sel(geometry="channel", shape="rod").item() == 0
     assert agg.attrs["flagged"] == "channel/rod/a_d=2/seed=1"
 

@@ -576,15 +576,20 @@ def breaches(overlap, geometry, shape, a_d):
     """Which bound of the overlap criterion a run broke, at its worst seed, e.g.
     ``largest 0.145 W > 0.1 W``: a flagged run says why it was flagged."""
     run = overlap.sel(geometry=geometry, shape=shape, a_d=a_d)
+    largest_bound = overlap.attrs.get("largest_bound")
+    checks = [("overlap_median", overlap.attrs.get("median_bound"), "median at the centre")]
+    if "overlap_max_settled" in run:  # settled contacts, and those with a partner just born
+        checks += [("overlap_max_settled", largest_bound, "largest between settled particles"),
+                   ("overlap_max_newborn", float(run["newborn_bound"].max()), "largest with a partner just born")]
+    else:  # aggregates of before the split
+        checks += [("overlap_max", largest_bound, "largest")]
     out = []
-    for name, bound_key, label in (("overlap_median", "median_bound", "median at the centre"),
-                                   ("overlap_max", "largest_bound", "largest")):
-        bound = overlap.attrs.get(bound_key)
+    for name, bound, label in checks:
         if name in run and bound is not None:
             worst = float(run[name].max())
             if worst > bound:
-                text = f"{label} {worst:.3g} W > {bound:g} W"
-                if name == "overlap_max" and "n_beyond_largest" in run:  # how many, and how many just born
+                text = f"{label} {worst:.3g} W > {bound:.3g} W"
+                if name in ("overlap_max", "overlap_max_settled") and "n_beyond_largest" in run:  # how many
                     text += (f" in {int(run['n_beyond_largest'].sum())} of {int(run['n_contacts'].sum())} contacts, "
                              f"{int(run['n_beyond_largest_newborn'].sum())} with a partner just born")
                 out.append(text)
@@ -636,12 +641,21 @@ def report_markdown(agg, grid_note="", source="`snakemake` (rule `claims`, `prol
     if "overlap" in agg:
         ov = agg["overlap"]
         med, big = ov.attrs.get("median_bound", math.nan), ov.attrs.get("largest_bound", math.nan)
-        lines.append(f"Median overlap depth at the centre at most {med:g} W, the largest anywhere at most {big:g} W, "
-                     "no deep contact (`overlap.nc`, figure `diag_overlap`).")
         worst = float(ov["overlap_median"].max())
-        worst_top = float(ov["overlap_max"].max())
-        lines.append(f"Largest median over the grid {worst:.4f} W, largest depth {worst_top:.4f} W "
-                     f"(`overlap.overlap_median`, `overlap.overlap_max`).")
+        if "overlap_max_settled" in ov:
+            lines.append(f"Median overlap depth at the centre at most {med:g} W; the largest anywhere at most {big:g} W "
+                         f"between settled particles, and with a partner just born (g < {ov.attrs.get('newborn_g', math.nan):g}) at most {big:g} W "
+                         "plus how far the division sets a daughter out of its mother (`newborn_bound`: 0 for rods); "
+                         "no deep contact (`overlap.nc`, figure `diag_overlap`; docs/model.md, *Stiffness*).")
+            lines.append(f"Largest median over the grid {worst:.4f} W, largest depth between settled particles "
+                         f"{float(ov['overlap_max_settled'].max()):.4f} W, with a partner just born "
+                         f"{float(ov['overlap_max_newborn'].max()):.4f} W "
+                         "(`overlap.overlap_median`, `overlap.overlap_max_settled`, `overlap.overlap_max_newborn`).")
+        else:  # aggregates of before the split
+            lines.append(f"Median overlap depth at the centre at most {med:g} W, the largest anywhere at most {big:g} W, "
+                         "no deep contact (`overlap.nc`, figure `diag_overlap`).")
+            lines.append(f"Largest median over the grid {worst:.4f} W, largest depth {float(ov['overlap_max'].max()):.4f} W "
+                         f"(`overlap.overlap_median`, `overlap.overlap_max`).")
         lines.append("Runs outside it: " + ("; ".join(f"{g} {s} a_d={a:g} ({', '.join(breaches(ov, g, s, a))})"
                                                       for g, s, a in sorted(flagged)) or "none") + ".")
     else:

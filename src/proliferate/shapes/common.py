@@ -77,6 +77,7 @@ class Shape:
     deep_counter: str  # the trajectory counter of its deep contacts
     hexagonal_packing: bool  # how the benchmark lays out a dense scene
     aspect_stiffness: object  # a_d -> factor on the stiffness key (docs/model.md, *Stiffness*)
+    birth_protrusion: object  # a_d -> how far a daughter stands out of its mother at birth, in W
 
     def sizes(self, a_d):
         """Fixed width W and corner radius R_c of a run of division aspect a_d."""

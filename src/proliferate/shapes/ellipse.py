@@ -3,14 +3,18 @@
 the semi-axes as its half-extents (``hx = a = L/2``, ``hy = b = W/2``).
 """
 
+import functools
+
 import numpy as np
+import scipy.spatial
 
 from .._numba import jit
 from ..contacts.ellipse import CROSSING
 from ..contacts.forces import ellipse_pair_force
 from ..contacts.potentials import ellipse_overlap_area, ellipse_wall_energy
 from ..param import Param as P
-from .common import PAIR_CONTACT, PAIR_CROSSING4, PAIR_DEEP, PAIR_NONE, Shape, long_aspect_stiffness
+from .common import (PAIR_CONTACT, PAIR_CROSSING4, PAIR_DEEP, PAIR_NONE, Shape, long_aspect_stiffness,
+                     particle_length, width_from_aspect)
 
 CODE = 1
 
@@ -97,9 +101,32 @@ def outline(x, y, theta, length, width, rc=0.0, n=24):
     return np.column_stack([x + c * px - s * py, y + s * px + c * py])
 
 
+@functools.lru_cache(maxsize=None)
+def birth_protrusion(a_d, samples=200_001):
+    """How far a newborn daughter stands out of its mother's outline, in units of W.
+
+    MODEL.md's division puts two ellipses of half the length and the full width at
+    ``r +- (L/4) n``; near the mother's narrowing ends they are wider than she is (across
+    the axis by up to 0.102 W, at 0.74 of her half-length), so a neighbour pressed against
+    the mother overlaps a daughter by up to this much more at once.  The largest distance
+    of a point of the daughter's outline outside the mother to the mother's outline, both
+    outlines sampled densely: 0.077 W at a_d = 1 (exactly 1/sqrt(3) - 1/2), 0.099 W at 4,
+    0.102 W as a_d grows (tests/test_shapes.py checks these and polygons)."""
+    W = float(width_from_aspect(a_d))
+    L = particle_length(1.0, a_d, W)
+    t = np.linspace(0.0, 2.0 * np.pi, samples, endpoint=False)
+    mother = np.column_stack([0.5 * L * np.cos(t), 0.5 * W * np.sin(t)])
+    daughter = np.column_stack([0.25 * L + 0.25 * L * np.cos(t[::20]), 0.5 * W * np.sin(t[::20])])
+    outside = (daughter[:, 0] / (0.5 * L)) ** 2 + (daughter[:, 1] / (0.5 * W)) ** 2 > 1.0
+    if not outside.any():
+        return 0.0
+    dist, _ = scipy.spatial.cKDTree(mother).query(daughter[outside])
+    return float(dist.max() / W)
+
+
 SHAPE = Shape(
     name="ellipse", code=CODE, noun="ellipses", corner_radius=corner_radius, body=body, area_of=area,
     outline=outline, parameters=PARAMETERS, stiffness_key="ellipse_stiffness",
     contact_measure_key="max_chord", contact_measure="chord", deep_counter="n_contained",
-    hexagonal_packing=True, aspect_stiffness=long_aspect_stiffness,
+    hexagonal_packing=True, aspect_stiffness=long_aspect_stiffness, birth_protrusion=birth_protrusion,
 )

@@ -112,9 +112,16 @@ def outline(x, y, theta, length, width, rc, n_arc=6):
     return np.column_stack([x + c * p[:, 0] - s * p[:, 1], y + s * p[:, 0] + c * p[:, 1]])
 
 
+def birth_protrusion(a_d):
+    """How far a newborn daughter stands out of its mother's outline, in W: 0, since a rod's
+    daughters (half the length, same width and corner radius, at r +- (L/4) n) lie inside
+    their mother: each shares her end cap and her straight sides."""
+    return 0.0
+
+
 SHAPE = Shape(
     name="rod", code=CODE, noun="rods", corner_radius=corner_radius, body=body, area_of=area,
     outline=outline, parameters=PARAMETERS, stiffness_key="rod_stiffness",
     contact_measure_key="max_overlap", contact_measure="overlap", deep_counter="n_frame_penetrations",
-    hexagonal_packing=False, aspect_stiffness=long_aspect_stiffness,
+    hexagonal_packing=False, aspect_stiffness=long_aspect_stiffness, birth_protrusion=birth_protrusion,
 )

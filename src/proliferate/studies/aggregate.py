@@ -223,7 +223,7 @@ def aggregate_local_velocity(paths, low=0.10, top=0.01):
 def aggregate_overlap(paths):
     """Overlap statistics of every run over (geometry, shape, a_d, seed)
     (``studies.overlap``); ``flagged`` lists the runs outside the criterion."""
-    ds = with_seed_spread(aggregate_runs(paths, by_geometry=True), ["overlap_median", "overlap_p95", "overlap_max"])
+    ds = with_seed_spread(aggregate_runs(paths, by_geometry=True), ["overlap_median", "overlap_p95", "overlap_max", "overlap_max_settled", "overlap_max_newborn"])
     bad = (ds["overlap_ok"] == 0).stack(run=ds["overlap_ok"].dims)  # NaN (no run) is not 0
     ds.attrs["flagged"] = "; ".join(f"{g}/{s}/a_d={a:g}/seed={k}" for g, s, a, k in bad.run.values[bad.values])
     return ds
