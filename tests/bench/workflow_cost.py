@@ -2,14 +2,26 @@
 (count, total, range), CPU seconds per rule (which other work sharing the cores does not
 inflate as much), the simulations per shape, and the sums.
 
+With ``--project A,B,... SEEDS``: what a grid of those a_d and seeds would cost on this
+machine, from the measured CPU time of each simulation (issue 11: 8 a_d x 3 seeds in an
+hour). Each (shape, domain) is interpolated in log cost against log a_d between the
+measured a_d (never extrapolated), each run gets the measured analysis CPU per run, and
+the sum is divided by the cores: a lower bound on the wall time, beside the same sum
+scaled by the measured run's own wall-to-CPU ratio when its wall time is given.
+
 Run: python tests/bench/workflow_cost.py BENCHMARKS_DIR [label] > docs/default_run_cost.md
+     python tests/bench/workflow_cost.py BENCHMARKS_DIR --project 0.5,0.75,1,1.25,1.5,2,3,4 3 [--wall S] [--cores 2]
 """
 
+import argparse
 import collections
 import csv
 import glob
 import os
+import re
 import sys
+
+import numpy as np
 
 
 def benchmark_seconds(path):
@@ -44,5 +56,59 @@ def main(root, label=""):
     print(f"\nAll jobs: {total:.0f} s of job wall time, {total_cpu:.0f} s of CPU time.")
 
 
+RUN_NAME = re.compile(r"(?P<shape>[a-z]+)_(?P<geometry>[a-z]+)_ad(?P<aspect>[0-9.eE+-]+)_seed(?P<seed>[0-9]+)\.tsv$")
+
+
+def simulation_cpu(root):
+    """{(shape, geometry): {a_d: mean CPU seconds over the seeds}} of the simulate jobs."""
+    runs = collections.defaultdict(lambda: collections.defaultdict(list))
+    for path in glob.glob(os.path.join(root, "simulate", "*.tsv")):
+        m = RUN_NAME.search(os.path.basename(path))
+        runs[(m["shape"], m["geometry"])][float(m["aspect"])].append(benchmark_seconds(path)[1])
+    return {k: {a: float(np.mean(v)) for a, v in by_a.items()} for k, by_a in runs.items()}
+
+
+def interpolated_cost(measured, a_d):
+    """CPU seconds at a_d, interpolated in log-log between the measured a_d."""
+    aspects = sorted(measured)
+    if not aspects[0] <= a_d <= aspects[-1]:
+        raise SystemExit(f"a_d = {a_d:g} is outside the measured a_d {aspects[0]:g}-{aspects[-1]:g}: not extrapolated")
+    return float(np.exp(np.interp(np.log(a_d), np.log(aspects), np.log([measured[a] for a in aspects]))))
+
+
+def project(root, aspects, seeds, cores=2, wall=None):
+    sims = simulation_cpu(root)
+    n_measured = sum(len(v) for v in sims.values())
+    total_cpu = sum(benchmark_seconds(p)[1] for p in glob.glob(os.path.join(root, "**", "*.tsv"), recursive=True))
+    measured_sim = sum(sum(v.values()) for v in sims.values())
+    per_run_rest = (total_cpu - measured_sim) / n_measured  # analysis, figures, compile: per run
+    print(f"Projected by `python tests/bench/workflow_cost.py {root} --project {','.join(f'{a:g}' for a in aspects)} {seeds}` "
+          f"from the CPU time of the {n_measured} simulations measured there (log-log in a_d between them), "
+          f"plus {per_run_rest:.0f} s of analysis CPU per run as measured.\n")
+    print("| shape | domain | CPU per seed [s] | runs | CPU [s] |")
+    print("|---|---|---|---|---|")
+    grand = 0.0
+    for (shape, geometry), measured in sorted(sims.items()):
+        per_seed = sum(interpolated_cost(measured, a) for a in aspects)
+        cpu = seeds * (per_seed + len(aspects) * per_run_rest)
+        grand += cpu
+        print(f"| {shape} | {geometry} | {per_seed:.0f} | {seeds * len(aspects)} | {cpu:.0f} |")
+    runs = seeds * len(aspects) * len(sims)
+    line = (f"\n{runs} runs: {grand:.0f} s of CPU, at least {grand / cores / 60:.0f} min on {cores} cores "
+            f"(the measured run: {total_cpu / cores / 60:.0f} min of CPU per core")
+    if wall:
+        line += f", {wall / 60:.0f} min of wall time; at its wall-to-CPU ratio the grid takes {grand / total_cpu * wall / 60:.0f} min"
+    print(line + ").")
+
+
 if __name__ == "__main__":
-    main(*sys.argv[1:])
+    if "--project" in sys.argv:
+        ap = argparse.ArgumentParser()
+        ap.add_argument("root")
+        ap.add_argument("--project", nargs=2, metavar=("ASPECTS", "SEEDS"), required=True)
+        ap.add_argument("--cores", type=int, default=2)
+        ap.add_argument("--wall", type=float, help="the measured run's wall seconds")
+        a = ap.parse_args()
+        project(a.root, [float(x) for x in a.project[0].split(",")], int(a.project[1]), a.cores, a.wall)
+    else:
+        main(*sys.argv[1:])
