@@ -4,14 +4,32 @@ overlap study (``studies.overlap``, statistics from t = 10, centre band 3, the d
 bounds), computed afresh from each trajectory.
 
 Run: python tests/bench/overlap_table.py LABEL=RESULTS_DIR ... > docs/aspect_extremes_overlap.md
+(RESULTS_DIR: a workflow's ``results`` folder; its ``../benchmarks`` gives the CPU column)
 """
 
 import glob
 import os
+import re
 import sys
 
 from proliferate.io import read_trajectory
 from proliferate.studies import overlap
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from workflow_cost import benchmark_seconds  # noqa: E402
+
+
+def resumed_at(log):
+    """The time the last job of a run resumed from (its log says so), or None."""
+    if not os.path.exists(log):
+        return None
+    found = None
+    with open(log) as fh:
+        for line in fh:
+            m = re.search(r"resuming .* from checkpoint at t = ([0-9.]+)", line)
+            if m:
+                found = m.group(1)
+    return found
 
 
 def main(pairs):
@@ -19,9 +37,11 @@ def main(pairs):
            "Overlap depths in W over t >= 10: median and 95th percentile within 3 of the centre; the largest "
            "anywhere between settled particles (bound 0.1 W) and with a just-born partner (g < 0.05; bound 0.1 W "
            "plus the shape's birth protrusion, in brackets); contacts beyond 0.1 W and of those with a just-born "
-           "partner; deep contacts (rod frames interpenetrating, an ellipse inside another); within the criterion.", "",
-           "| grid | run | stiffness used | median | p95 | largest settled | largest newborn (bound) | beyond 0.1 W (newborn) | deep | ok |",
-           "|---|---|---|---|---|---|---|---|---|---|"]
+           "partner; deep contacts (rod frames interpenetrating, an ellipse inside another); within the criterion; "
+           "the simulation's CPU seconds from snakemake's benchmark file (one thread; of the last segment only "
+           "where a run was resumed from a checkpoint).", "",
+           "| grid | run | stiffness used | median | p95 | largest settled | largest newborn (bound) | beyond 0.1 W (newborn) | deep | ok | CPU [s] |",
+           "|---|---|---|---|---|---|---|---|---|---|---|"]
     for pair in pairs:
         label, root = pair.split("=", 1)
         for path in sorted(glob.glob(os.path.join(root, "runs", "*.nc"))):
@@ -29,10 +49,15 @@ def main(pairs):
             ds = overlap.study(traj, 10.0, 3.0)
             v = {k: float(ds[k]) for k in ds.data_vars if ds[k].ndim == 0}
             k = traj.attrs.get("contact_stiffness", float("nan"))  # older runs did not record it
+            bench = os.path.join(os.path.dirname(os.path.normpath(root)), "benchmarks", "simulate", os.path.basename(path)[:-3] + ".tsv")
+            cpu = f"{benchmark_seconds(bench)[1]:.0f}" if os.path.exists(bench) else "-"
+            resumed = resumed_at(os.path.join(os.path.dirname(bench), "..", "..", "logs", "simulate", os.path.basename(bench)[:-4] + ".log"))
+            if resumed and cpu != "-":  # the benchmark file holds the last job's time only
+                cpu += f" (from t = {resumed})"
             out.append(f"| {label} | {os.path.basename(path)[:-3]} | {k:.4g} | {v['overlap_median']:.4f} | "
                        f"{v['overlap_p95']:.4f} | {v['overlap_max_settled']:.4f} | {v['overlap_max_newborn']:.4f} "
                        f"({v['newborn_bound']:.3f}) | {v['n_beyond_largest']:.0f} "
-                       f"({v['n_beyond_largest_newborn']:.0f}) | {v['n_deep']:.0f} | {'yes' if v['overlap_ok'] else '**no**'} |")
+                       f"({v['n_beyond_largest_newborn']:.0f}) | {v['n_deep']:.0f} | {'yes' if v['overlap_ok'] else '**no**'} | {cpu} |")
     sys.stdout.write("\n".join(out) + "\n")
 
 
