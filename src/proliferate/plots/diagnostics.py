@@ -47,6 +47,6 @@ def overlap_figure(overlap_nc, stem):
         aspect_axis(ax, aspects)
         ax.set_yscale("log")
         ax.set(ylabel="overlap depth / W")
-        ax.set_title(f"{geometry}: median at the centre, p95 (bar), largest settled (dot) and newborn (ring)", fontsize=9, loc="left")
-        ax.legend(frameon=False, fontsize=8, title="x: outside the criterion", title_fontsize=7)
+        ax.set_title(f"{geometry}: median at the centre, p95 (bar),\nlargest settled (dot) and with a newborn (ring)", fontsize=8, loc="left")
+        ax.legend(frameon=False, fontsize=8, title="x: outside the criterion", title_fontsize=7, loc="lower right")
     return save_figure(fig, stem)
