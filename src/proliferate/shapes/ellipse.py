@@ -111,7 +111,7 @@ def birth_protrusion(a_d, samples=200_001):
     the mother overlaps a daughter by up to this much more at once.  The largest distance
     of a point of the daughter's outline outside the mother to the mother's outline, both
     outlines sampled densely: 0.077 W at a_d = 1 (exactly 1/sqrt(3) - 1/2), 0.099 W at 4,
-    0.102 W as a_d grows (tests/test_shapes.py checks these and polygons)."""
+    0.102 W as a_d grows (tests/test_overlap.py checks these and polygons)."""
     W = float(width_from_aspect(a_d))
     L = particle_length(1.0, a_d, W)
     t = np.linspace(0.0, 2.0 * np.pi, samples, endpoint=False)
