@@ -44,17 +44,19 @@ def main(pairs):
            "|---|---|---|---|---|---|---|---|---|---|---|"]
     for pair in pairs:
         label, root = pair.split("=", 1)
+        workdir = os.path.dirname(os.path.normpath(root))  # where snakemake ran: benchmarks/, logs/
         for path in sorted(glob.glob(os.path.join(root, "runs", "*.nc"))):
+            run = os.path.basename(path)[:-3]
             traj = read_trajectory(path, require_complete=True)
             ds = overlap.study(traj, 10.0, 3.0)
             v = {k: float(ds[k]) for k in ds.data_vars if ds[k].ndim == 0}
             k = traj.attrs.get("contact_stiffness", float("nan"))  # older runs did not record it
-            bench = os.path.join(os.path.dirname(os.path.normpath(root)), "benchmarks", "simulate", os.path.basename(path)[:-3] + ".tsv")
+            bench = os.path.join(workdir, "benchmarks", "simulate", run + ".tsv")
             cpu = f"{benchmark_seconds(bench)[1]:.0f}" if os.path.exists(bench) else "-"
-            resumed = resumed_at(os.path.join(os.path.dirname(bench), "..", "..", "logs", "simulate", os.path.basename(bench)[:-4] + ".log"))
+            resumed = resumed_at(os.path.join(workdir, "logs", "simulate", run + ".log"))
             if resumed and cpu != "-":  # the benchmark file holds the last job's time only
                 cpu += f" (from t = {resumed})"
-            out.append(f"| {label} | {os.path.basename(path)[:-3]} | {k:.4g} | {v['overlap_median']:.4f} | "
+            out.append(f"| {label} | {run} | {k:.4g} | {v['overlap_median']:.4f} | "
                        f"{v['overlap_p95']:.4f} | {v['overlap_max_settled']:.4f} | {v['overlap_max_newborn']:.4f} "
                        f"({v['newborn_bound']:.3f}) | {v['n_beyond_largest']:.0f} "
                        f"({v['n_beyond_largest_newborn']:.0f}) | {v['n_deep']:.0f} | {'yes' if v['overlap_ok'] else '**no**'} | {cpu} |")

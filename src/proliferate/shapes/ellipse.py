@@ -114,9 +114,8 @@ def birth_protrusion(a_d, samples=200_001):
     0.102 W as a_d grows (tests/test_overlap.py checks these and polygons)."""
     W = float(width_from_aspect(a_d))
     L = particle_length(1.0, a_d, W)
-    t = np.linspace(0.0, 2.0 * np.pi, samples, endpoint=False)
-    mother = np.column_stack([0.5 * L * np.cos(t), 0.5 * W * np.sin(t)])
-    daughter = np.column_stack([0.25 * L + 0.25 * L * np.cos(t[::20]), 0.5 * W * np.sin(t[::20])])
+    mother = outline(0.0, 0.0, 0.0, L, W, n=samples)
+    daughter = outline(0.25 * L, 0.0, 0.0, 0.5 * L, W, n=samples // 20)
     outside = (daughter[:, 0] / (0.5 * L)) ** 2 + (daughter[:, 1] / (0.5 * W)) ** 2 > 1.0
     if not outside.any():
         return 0.0

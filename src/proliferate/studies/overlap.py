@@ -65,13 +65,13 @@ def study(traj, t_min, band, median_bound=MEDIAN_BOUND, largest_bound=LARGEST_BO
     everywhere = np.concatenate(everywhere)
     measures = np.concatenate(measures)
     youngest = np.concatenate(youngest)
-    beyond = np.isfinite(everywhere) & (everywhere > largest_bound)
+    finite = np.isfinite(everywhere)  # four-point crossings and containments have no depth
+    newborn = youngest < NEWBORN_G
+    beyond = finite & (everywhere > largest_bound)
 
     def stat(fn, values):
         return float(fn(values)) if len(values) else np.nan
 
-    newborn = youngest < NEWBORN_G
-    finite = np.isfinite(everywhere)
     largest = stat(np.max, everywhere[finite])
     largest_settled = stat(np.max, everywhere[finite & ~newborn])
     largest_newborn = stat(np.max, everywhere[finite & newborn])
@@ -93,7 +93,7 @@ def study(traj, t_min, band, median_bound=MEDIAN_BOUND, largest_bound=LARGEST_BO
         "newborn_bound": ((), newborn_bound, {**u, "long_name": "bound on contacts with a just-born partner: largest_bound plus the birth protrusion of the shape at this a_d"}),
         "measure_max": ((), stat(np.max, measures), {**u, "long_name": f"largest contact measure anywhere ({sh.contact_measure}, bounded by {sh.contact_measure_key})"}),
         "n_contacts_centre": ((), int(len(centre)), {"units": "1", "long_name": f"contacts {region}, summed over the frames"}),
-        "n_contacts": ((), int(np.count_nonzero(np.isfinite(everywhere))), {"units": "1", "long_name": "contacts with a depth anywhere, summed over the frames"}),
+        "n_contacts": ((), int(np.count_nonzero(finite)), {"units": "1", "long_name": "contacts with a depth anywhere, summed over the frames"}),
         "n_beyond_largest": ((), int(np.count_nonzero(beyond)), {"units": "1", "long_name": f"contacts deeper than {largest_bound:g} W anywhere, summed over the frames"}),
         "n_beyond_largest_newborn": ((), int(np.count_nonzero(beyond & newborn)), {"units": "1", "long_name": f"of those, contacts with a partner of growth progress g < {NEWBORN_G:g} (just born)"}),
         "n_deep": ((), deep, {"units": "1", "long_name": f"deep contacts ({sh.deep_counter[2:].replace('_', ' ')}), summed over the frames"}),
