@@ -88,21 +88,28 @@ def _poses(st, n):
     return np.concatenate([st.x[:n], st.y[:n], st.theta[:n]])
 
 
-@pytest.mark.parametrize("shape,n", [("rod", 2), ("rod", 10), ("ellipse", 2)])
-def test_agrees_with_explicit_euler_as_the_step_shrinks(shape, n):
+# the implicit methods as the tests below run them: Newton to 1e-10 (at the default
+# tolerance the explicit predictor already satisfies the implicit equations at such
+# steps, and a comparison would prove nothing); the linearised step has no tolerance
+IMPLICIT_METHODS = {"implicit": dict(integrator="implicit", implicit_tol=1e-10),
+                    "linear_implicit": dict(integrator="linear_implicit")}
+
+
+@pytest.mark.parametrize("method,shape,n", [("implicit", "rod", 2), ("implicit", "rod", 10), ("implicit", "ellipse", 2),
+                                            ("linear_implicit", "rod", 2), ("linear_implicit", "rod", 10),
+                                            ("linear_implicit", "ellipse", 2), ("linear_implicit", "ellipse", 10)])
+def test_agrees_with_explicit_euler_as_the_step_shrinks(method, shape, n):
     """Both methods are first order: their difference at t = 0.002 halves with the step
-    (4e-6 -> 2e-6), so they converge to the same trajectory.  Newton is run to 1e-10
-    (at the default tolerance the explicit predictor already satisfies the implicit
-    equations at such steps, and the comparison would prove nothing).  Ten ellipses are
-    left out: there Newton does not converge to 1e-10 (docs/speed_accuracy.md,
-    "Implicit integrator")."""
+    (4e-6 -> 2e-6), so they converge to the same trajectory.  Ten ellipses are left out
+    for Newton: it does not converge to 1e-10 there (docs/speed_accuracy.md, "Implicit
+    integrator"); the linearised step does not iterate, so it takes them."""
     x, y, th, g = _cluster(shape, n=n, seed=n)
     st = _state(x, y, th, g)
     cfg = dict(BASE, shape=shape)
     diffs = []
     for dt in (4e-6, 2e-6):
         a, _ = _advance(dict(cfg, step_control="fixed", dt_fixed=dt), st, 0.002)
-        b, _ = _advance(dict(cfg, integrator="implicit", step_control="fixed", dt_fixed=dt, implicit_tol=1e-10), st, 0.002)
+        b, _ = _advance(dict(cfg, **IMPLICIT_METHODS[method], step_control="fixed", dt_fixed=dt), st, 0.002)
         diffs.append(np.abs(_poses(a, n) - _poses(b, n)).max())
     moved = np.abs(_poses(a, n) - _poses(st, n)).max()
     assert moved > 1e-3  # the clump did move apart
@@ -110,16 +117,24 @@ def test_agrees_with_explicit_euler_as_the_step_shrinks(shape, n):
     assert 1.7 < diffs[0] / diffs[1] < 2.3, diffs
 
 
-def test_first_order_in_dt_against_a_fine_reference():
-    """Eight pressed rods, errors at t = 0.002 for dt = 2e-5, 1e-5, 5e-6 (fixed steps)
-    against explicit Euler at dt = 1e-8: each halving halves the error."""
+@pytest.fixture(scope="module")
+def eight_rods_reference():
+    """Eight pressed rods and explicit Euler's state at t = 0.002 with dt = 1e-8."""
     x, y, th, g = _cluster("rod", n=8, seed=5)
     st = _state(x, y, th, g)
+    ref, _ = _advance(dict(BASE, shape="rod", step_control="fixed", dt_fixed=1e-8), st, 0.002)
+    return st, ref
+
+
+@pytest.mark.parametrize("method", sorted(IMPLICIT_METHODS))
+def test_first_order_in_dt_against_a_fine_reference(method, eight_rods_reference):
+    """Eight pressed rods, errors at t = 0.002 for dt = 2e-5, 1e-5, 5e-6 (fixed steps)
+    against explicit Euler at dt = 1e-8: each halving halves the error."""
+    st, ref = eight_rods_reference
     cfg = dict(BASE, shape="rod")
-    ref, _ = _advance(dict(cfg, step_control="fixed", dt_fixed=1e-8), st, 0.002)
     errs = []
     for dt in (2e-5, 1e-5, 5e-6):
-        s, _ = _advance(dict(cfg, integrator="implicit", step_control="fixed", dt_fixed=dt, implicit_tol=1e-10), st, 0.002)
+        s, _ = _advance(dict(cfg, **IMPLICIT_METHODS[method], step_control="fixed", dt_fixed=dt), st, 0.002)
         errs.append(np.abs(np.concatenate([s.x[:8] - ref.x[:8], s.y[:8] - ref.y[:8]])).max())
     ratios = [errs[0] / errs[1], errs[1] / errs[2]]
     assert all(1.7 < r < 2.3 for r in ratios), (errs, ratios)
@@ -212,12 +227,72 @@ def test_a_solver_that_cannot_converge_stops_with_the_documented_error(tmp_path)
         Run(cfg, str(tmp_path / "a.nc")).run()
 
 
+@pytest.mark.parametrize("shape", ["rod", "ellipse"])
+def test_a_linear_implicit_step_is_one_dense_backward_euler_linearisation(shape):
+    """One step of dt = 1e-3 (about a hundred explicit limits) from a pressed cluster
+    equals ``q^n + (I - dt dv/dq)^{-1} dt v(q^n)``, with v the velocity field at the
+    end-of-step lengths through the public force API and dv/dq its central differences,
+    solved densely by numpy; its error estimate's velocity change is ``(I - dt
+    dv/dq)^{-1}`` of the plain one, against the same dense matrix."""
+    x, y, th, g = _cluster(shape, n=6, seed=11)
+    n = len(x)
+    st = _state(x, y, th, g)
+    dt = 1e-3
+    cfg = dict(BASE, shape=shape, rod_contact_point="closest", integrator="linear_implicit",
+               step_control="fixed", dt_fixed=dt)
+    s, eng = _advance(cfg, st, dt)
+    _cfg, model, grid = model_for(cfg)
+    g1 = g + dt * st.gamma[:n]
+
+    def field(q):
+        f = forces(state(q[:n], q[n:2 * n], q[2 * n:], g1), model, grid)
+        return np.concatenate([f["vx"], f["vy"], f["om"]])
+
+    qn = _poses(st, n)
+    h = 1e-6
+    K = np.empty((3 * n, 3 * n))
+    for k in range(3 * n):
+        e = np.zeros(3 * n)
+        e[k] = h
+        K[:, k] = (field(qn + e) - field(qn - e)) / (2 * h)
+    J = np.eye(3 * n) - dt * K
+    expected = qn + np.linalg.solve(J, dt * field(qn))
+    step = expected - qn
+    assert np.abs(step).max() > 1e-3  # the cluster moved within the step
+    assert np.abs(_poses(s, n) - expected).max() < 1e-2 * np.abs(step).max()
+    # and differs from the explicit step it replaces
+    assert np.abs(dt * field(qn) - step).max() > 0.1 * np.abs(step).max()
+    # the filter is solved to a tenth of the error bound, in the estimate's units
+    dv = np.random.default_rng(0).normal(scale=100.0, size=3 * n)
+    filtered = eng.stepper._error_change(dv)
+    ref = np.linalg.solve(J, dv)
+    assert 0.5 * dt * np.abs(filtered - ref).max() <= 0.1 * eng.stepper.step_error
+    assert np.abs(filtered - ref).max() < 0.05 * np.abs(ref).max()
+    # a stiff relaxing mode is damped by 1 / (1 + dt |lambda|)
+    lam, vec = np.linalg.eig(K)
+    k = int(np.argmin(lam.real))
+    assert abs(lam[k].imag) < 1e-9 * abs(lam[k]) and dt * -lam[k].real > 3.0
+    mode = 100.0 * vec[:, k].real / np.abs(vec[:, k].real).max()
+    damped = eng.stepper._error_change(mode)
+    assert np.abs(damped - mode / (1.0 - dt * lam[k].real)).max() <= 0.2 * eng.stepper.step_error / dt
+
+
+def test_a_linear_solve_that_fails_stops_with_the_documented_error(tmp_path, monkeypatch):
+    from proliferate.engine.implicit import LinearImplicitStepper
+    monkeypatch.setattr(LinearImplicitStepper, "solve_fraction", 1e-300)  # GMRES can never meet it
+    cfg = dict(BASE, shape="rod", integrator="linear_implicit", dt_min=1e-4, t_end=0.2)
+    with pytest.raises(SimulationError, match="the linear_implicit step failed .GMRES short of its tolerance.*raise step_error"):
+        Run(cfg, str(tmp_path / "a.nc")).run()
+
+
 # the integrators that step from Python (engine/stepper.py) share these guarantees
 SMALL_RUNS = {
     "implicit": dict(shape="ellipse", aspect=2.0, geometry="disk", disk_radius=5.0, t_end=0.8, seed=1,
                      integrator="implicit", step_error=1e-2, progress_interval=1e9),
     "rkc": dict(shape="rod", aspect=2.0, geometry="disk", disk_radius=5.0, t_end=0.8, seed=1,
                 integrator="rkc", step_error=1e-2, progress_interval=1e9),
+    "linear_implicit": dict(shape="rod", aspect=2.0, geometry="disk", disk_radius=5.0, t_end=0.8, seed=1,
+                            integrator="linear_implicit", step_error=1e-2, progress_interval=1e9),
 }
 
 

@@ -15,8 +15,8 @@ from ..shapes import particle_length
 from ..shapes import shape as shape_of
 from . import dynamics as D
 from .chebyshev import ChebyshevStepper
-from .implicit import ImplicitStepper
-from .model import C_STEPS, IMPLICIT, N_COUNTERS, RKC, Particles, build
+from .implicit import ImplicitStepper, LinearImplicitStepper
+from .model import C_STEPS, IMPLICIT, LINEAR_IMPLICIT, N_COUNTERS, RKC, Particles, build
 from .rng import growth_rate
 
 
@@ -113,7 +113,7 @@ class Engine:
         self.model, self.grid = build(self.cfg)
         self.counters = np.zeros(N_COUNTERS, dtype=np.int64)
         # the integrators that step from Python (the explicit ones run inside dynamics.advance)
-        steppers = {IMPLICIT: ImplicitStepper, RKC: ChebyshevStepper}
+        steppers = {IMPLICIT: ImplicitStepper, RKC: ChebyshevStepper, LINEAR_IMPLICIT: LinearImplicitStepper}
         kind = steppers.get(self.model.integrator)
         self.stepper = kind(self) if kind is not None else None
 

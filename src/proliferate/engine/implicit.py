@@ -25,6 +25,9 @@ is at most ``implicit_tol`` (a length):
   Jacobian ``J = I - dt M dF/dq``, GMRES right-preconditioned by its 3x3 diagonal blocks,
   and a backtracking line search on the mean square scaled residual.
 
+``integrator: linear_implicit`` (:class:`LinearImplicitStepper`) takes the first of those
+Newton iterations, from ``q^n``, as the step (linearly implicit Euler), for every law.
+
 Serial sums throughout: the same result for any thread count.  Step size control, the
 outer loop and the documented stops are ``engine.stepper``'s.
 """
@@ -320,3 +323,67 @@ class ImplicitStepper(PoseStepper):
                     return q, v, False
             q, v, R, r_max, r_sq = qt, vt, Rt, rt_max, rt_sq
         return q, v, r_max <= self.tol
+
+
+class LinearImplicitStepper(ImplicitStepper):
+    """Linearly implicit Euler (Rosenbrock-Euler): backward Euler's first Newton
+    iteration from ``q^n``, taken as the step.
+
+    One Jacobian ``J = I - dt M dF/dq`` at ``(q^n, g^{n+1})`` and one GMRES solve of
+    ``J (q - q^n) = dt v(q^n; g^{n+1})`` per step: no iteration to convergence, so no
+    tolerance to meet and nothing for a kink to stall.  It is exact for linear
+    contact forces and first order like backward Euler; stable for a stiff mode as far
+    as the linearisation holds (within a step, the Hertz and chord laws stiffen with
+    depth and the contact set changes, which the error estimate has to catch).
+
+    Step control is the shared estimate ``dt/2 |v(q^{n+1}) - v(q^n)|`` filtered through
+    ``J^{-1}`` (Shampine's estimate for stiff methods): a stiff mode the step damps
+    without resolving it changes the velocity a lot but the state little, and the
+    filter weighs it by that change of state, ``dt mu k`` smaller.  Both solves stop at
+    a residual of a tenth of ``step_error`` (a length, so the solve's error is stated in
+    the same units as the step's; with fixed steps too).  A solve whose GMRES does not
+    get there, or whose end state is not finite, counts as failed: the step is halved.
+    """
+
+    name = "linear_implicit"
+    solve_failure = "failed (GMRES short of its tolerance or a non-finite end state)"
+    remedy = ("the error bound cannot be met or GMRES does not converge; raise step_error, lower dt_min or "
+              "dt_fixed, or use integrator: euler (docs/speed_accuracy.md, 'Linearly implicit Euler')")
+    # GMRES's tolerance in units of step_error: a residual r of J x = b leaves an error
+    # J^{-1} r in x, at most |r| where the contact Hessian H is positive semidefinite
+    # (J = I + dt M H); a growing (buckling) mode amplifies it by 1 / (1 - dt lambda)
+    solve_fraction = 0.1
+
+    def __init__(self, engine):
+        super().__init__(engine)
+        self._J = None  # the last step's system matrix and scales, for the error estimate
+
+    def _solve(self, n, qn, g0, g1, dt, scale, w, v_guess):
+        counters = np.zeros(8, dtype=np.int64)
+        vn, _ = self._velocity(n, qn, g1, w, counters)  # at the end-of-step lengths
+        J = self._jacobian(n, qn, g1, dt, w)
+        # a length bound on the solve's displacement error (theta scaled by the
+        # largest bounding radius)
+        atol = self.solve_fraction * self.step_error / float(np.max(scale))
+        self._J = (J, atol / (0.5 * dt))
+        d, ok = self._gmres_solve(J, dt * vn, atol)
+        q = qn + d
+        v, _ = self._velocity(n, q, g1, w, counters)
+        return q, v, bool(ok and np.all(np.isfinite(v)))
+
+    @staticmethod
+    def _gmres_solve(J, b, atol):
+        """``J x = b`` by GMRES (right block-Jacobi preconditioning) to a residual of at
+        most ``atol`` (2-norm); returns (x, whether it got there)."""
+        indptr, indices, data, inv = J
+        norm = np.sqrt(_dot(b, b))
+        if norm <= atol:
+            return block_solve(inv, b), True
+        x, rel = _gmres(lambda z: csr_matvec(indptr, indices, data, block_solve(inv, z)), b,
+                        rtol=atol / norm, restart=40, max_restarts=5)
+        return block_solve(inv, x), bool(rel * norm <= atol)
+
+    def _error_change(self, dv):
+        """``J^{-1} dv`` (Shampine's filter), solved to a tenth of the error bound."""
+        J, atol = self._J
+        return self._gmres_solve(J, dv, atol)[0]

@@ -16,8 +16,8 @@ from ..domains import domain
 from ..shapes import shape as shape_of
 from ..stiffness import effective_stiffness
 
-EULER, HEUN, IMPLICIT, RKC = 0, 1, 2, 3
-INTEGRATORS = {"euler": EULER, "heun": HEUN, "implicit": IMPLICIT, "rkc": RKC}
+EULER, HEUN, IMPLICIT, RKC, LINEAR_IMPLICIT = 0, 1, 2, 3, 4
+INTEGRATORS = {"euler": EULER, "heun": HEUN, "implicit": IMPLICIT, "rkc": RKC, "linear_implicit": LINEAR_IMPLICIT}
 
 Model = namedtuple("Model", (
     "shape",         # Shape.code

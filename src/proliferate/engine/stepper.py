@@ -120,6 +120,11 @@ class PoseStepper:
         self.force_evaluations += 1
         return np.concatenate([w.vx[:n], w.vy[:n], w.om[:n]]), (vmax, imax, worst, wi, wj)
 
+    def _error_change(self, dv):
+        """The velocity change the error estimate measures (``dt/2`` times it): as it is
+        for the explicit-stage and Newton methods; ``linear_implicit`` filters it."""
+        return dv
+
     # -- stepping --------------------------------------------------------------------
     def _adaptive_step(self, st, n, t, t_target, qn, g0, v0, scale, w):
         """One accepted step under the error bound (shorter retries as needed); sets
@@ -133,7 +138,7 @@ class PoseStepper:
             g1 = g0 + dt_step * st.gamma[:n]
             q, v1, ok = self._solve(n, qn, g0, g1, dt_step, scale, w, v0)
             if ok:
-                err = 0.5 * dt_step * outline_speed(scale * (v1 - v0), n)
+                err = 0.5 * dt_step * outline_speed(scale * self._error_change(v1 - v0), n)
                 if err <= self.step_error:
                     break
                 factor = max(0.2, 0.9 * np.sqrt(self.step_error / err))
