@@ -68,6 +68,8 @@ def measure(cfg, st0, duration):
     if eng.stepper is not None and hasattr(eng.stepper, "rho"):
         out.update(stages=eng.stepper.stage_count, rho_evaluations=eng.stepper.rho_evaluations,
                    rejected=eng.stepper.rejected, last_rho=eng.stepper.rho)
+    if eng.stepper is not None and hasattr(eng.stepper, "jacobians"):  # the implicit methods
+        out.update(jacobians=eng.stepper.jacobians, rejected=eng.stepper.rejected)
     for key in samples[0]:
         vals = np.array([smp[key] for smp in samples])
         out[key] = float(vals.mean())

@@ -36,8 +36,12 @@ METHODS = (
 
 
 def label(r):
-    m = "euler adaptive (default)" if r.get("integrator", "euler") == "euler" else f"rkc fixed dt = {r['dt_fixed']:g}"
-    return m
+    method = r.get("integrator", "euler")
+    if method == "euler":
+        return "euler adaptive (default)"
+    if r.get("step_control") == "fixed":
+        return f"{method} fixed dt = {r['dt_fixed']:g}"
+    return f"{method} step_error = {r.get('step_error', 1e-3):g}"
 
 
 def sweep(path, scenes, factors, methods, duration, table):

@@ -58,9 +58,17 @@ def _max_abs(a):
     return m
 
 
-def _gmres(matvec, b, rtol, restart, max_restarts):
-    """Restarted GMRES for ``A x = b`` from x = 0 with serial dot products (the same
-    result for any thread count); returns (x, relative residual)."""
+@jit()
+def _preconditioned_matvec(indptr, indices, data, inv, z):
+    return csr_matvec(indptr, indices, data, block_solve(inv, z))
+
+
+@jit()
+def gmres(indptr, indices, data, inv, b, rtol, restart, max_restarts):
+    """Restarted GMRES for ``J P y = b`` from y = 0, ``J`` in CSR, ``P`` the block-Jacobi
+    preconditioner ``inv`` (right preconditioning: the residual is J's own); serial
+    dot products, so the same result for any thread count.  Returns (y, relative
+    residual); the solution of ``J x = b`` is ``block_solve(inv, y)``."""
     n = b.shape[0]
     x = np.zeros(n)
     beta0 = np.sqrt(_dot(b, b))
@@ -68,18 +76,21 @@ def _gmres(matvec, b, rtol, restart, max_restarts):
         return x, 0.0
     r = b.copy()
     rel = 1.0
+    V = np.zeros((restart + 1, n))
+    H = np.zeros((restart + 1, restart))
+    g = np.zeros(restart + 1)  # Givens-rotated right-hand side
+    cs = np.zeros(restart)
+    sn = np.zeros(restart)
     for _ in range(max_restarts):
         beta = np.sqrt(_dot(r, r))
-        V = np.zeros((restart + 1, n))
-        H = np.zeros((restart + 1, restart))
+        V[:, :] = 0.0
+        H[:, :] = 0.0
+        g[:] = 0.0
         V[0] = r / beta
-        g = np.zeros(restart + 1)  # Givens-rotated right-hand side
         g[0] = beta
-        cs = np.zeros(restart)
-        sn = np.zeros(restart)
         k_used = 0
         for k in range(restart):
-            w = matvec(V[k])
+            w = _preconditioned_matvec(indptr, indices, data, inv, V[k])
             for j in range(k + 1):
                 H[j, k] = _dot(w, V[j])
                 w = w - H[j, k] * V[j]
@@ -89,7 +100,10 @@ def _gmres(matvec, b, rtol, restart, max_restarts):
                 H[j + 1, k] = -sn[j] * H[j, k] + cs[j] * H[j + 1, k]
                 H[j, k] = t
             den = np.hypot(H[k, k], H[k + 1, k])
-            cs[k], sn[k] = (1.0, 0.0) if den == 0.0 else (H[k, k] / den, H[k + 1, k] / den)
+            if den == 0.0:
+                cs[k], sn[k] = 1.0, 0.0
+            else:
+                cs[k], sn[k] = H[k, k] / den, H[k + 1, k] / den
             breakdown = H[k + 1, k]
             H[k, k] = cs[k] * H[k, k] + sn[k] * H[k + 1, k]
             H[k + 1, k] = 0.0
@@ -107,7 +121,7 @@ def _gmres(matvec, b, rtol, restart, max_restarts):
             x = x + y[i] * V[i]
         if rel <= rtol:
             break
-        r = b - matvec(x)
+        r = b - _preconditioned_matvec(indptr, indices, data, inv, x)
     return x, rel
 
 
@@ -196,8 +210,7 @@ class ImplicitStepper(PoseStepper):
     def _linear_solve(self, J, b):
         """J x = b by GMRES, right-preconditioned by the diagonal blocks of J."""
         indptr, indices, data, inv = J
-        x, _rel = _gmres(lambda z: csr_matvec(indptr, indices, data, block_solve(inv, z)), b,
-                         rtol=1e-3, restart=40, max_restarts=3)
+        x, _rel = gmres(indptr, indices, data, inv, b, 1e-3, 40, 3)
         return block_solve(inv, x)
 
     def _solve(self, n, qn, g0, g1, dt, scale, w, v_guess):
@@ -341,7 +354,8 @@ class LinearImplicitStepper(ImplicitStepper):
     without resolving it changes the velocity a lot but the state little, and the
     filter weighs it by that change of state, ``dt mu k`` smaller.  Both solves stop at
     a residual of a tenth of ``step_error`` (a length, so the solve's error is stated in
-    the same units as the step's; with fixed steps too).  A solve whose GMRES does not
+    the same units as the step's; with fixed steps too), the step's solve also at 1e-4
+    of its right-hand side (at short steps the step itself is below ``step_error``).  A solve whose GMRES does not
     get there, or whose end state is not finite, counts as failed: the step is halved.
     """
 
@@ -353,6 +367,7 @@ class LinearImplicitStepper(ImplicitStepper):
     # J^{-1} r in x, at most |r| where the contact Hessian H is positive semidefinite
     # (J = I + dt M H); a growing (buckling) mode amplifies it by 1 / (1 - dt lambda)
     solve_fraction = 0.1
+    relative_tol = 1e-4
 
     def __init__(self, engine):
         super().__init__(engine)
@@ -366,7 +381,10 @@ class LinearImplicitStepper(ImplicitStepper):
         # largest bounding radius)
         atol = self.solve_fraction * self.step_error / float(np.max(scale))
         self._J = (J, atol / (0.5 * dt))
-        d, ok = self._gmres_solve(J, dt * vn, atol)
+        b = dt * vn
+        # at short steps the step itself is below step_error: a relative bound keeps
+        # the solve accurate against it (and the method first order at fixed steps)
+        d, ok = self._gmres_solve(J, b, min(atol, self.relative_tol * np.sqrt(_dot(b, b))))
         q = qn + d
         v, _ = self._velocity(n, q, g1, w, counters)
         return q, v, bool(ok and np.all(np.isfinite(v)))
@@ -377,10 +395,9 @@ class LinearImplicitStepper(ImplicitStepper):
         most ``atol`` (2-norm); returns (x, whether it got there)."""
         indptr, indices, data, inv = J
         norm = np.sqrt(_dot(b, b))
-        if norm <= atol:
-            return block_solve(inv, b), True
-        x, rel = _gmres(lambda z: csr_matvec(indptr, indices, data, block_solve(inv, z)), b,
-                        rtol=atol / norm, restart=40, max_restarts=5)
+        if norm == 0.0:
+            return np.zeros_like(b), True
+        x, rel = gmres(indptr, indices, data, inv, b, atol / norm, 40, 5)
         return block_solve(inv, x), bool(rel * norm <= atol)
 
     def _error_change(self, dv):
