@@ -17,7 +17,8 @@ analysis:
 # config/test.yaml): every study and chart, tiny scenes.
 speed_accuracy:
   integrators: {channel_width: 10.0, channel_length: 10.0, t_start: 2.0, duration: 0.1,
-                dx_max: [0.02, 0.01], dt_fixed: [2.5e-4, 1.25e-4], rkc_dt_fixed: [2e-3, 1e-3], stiffness_factors: [0.5, 1.0, 2.0]}
+                dx_max: [0.02, 0.01], dt_fixed: [2.5e-4, 1.25e-4], rkc_dt_fixed: [2e-3, 1e-3],
+                linear_implicit_step_error: [1e-2], stiffness_factors: [0.5, 1.0, 2.0]}
   contacts: {cases: 5}
   scaling: {sizes: [1000, 3000]}
   scene: {widths: [10.0, 12.0], disk_radii: [6.0, 8.0], t_end: 3.0, window_ends: [2.5, 3.0], span: 1.0, band: 2.0}

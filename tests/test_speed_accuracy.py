@@ -29,7 +29,8 @@ def test_settings_override_key_by_key_and_name_unknown_keys():
 @pytest.fixture(scope="module")
 def integrators(tmp_path_factory):
     methods = [REFERENCE, dict(integrator="euler", step_control="adaptive", dx_max=0.005),
-               dict(integrator="euler", step_control="fixed", dt_fixed=2e-3)]
+               dict(integrator="euler", step_control="fixed", dt_fixed=2e-3),
+               dict(integrator="linear_implicit", step_control="adaptive", step_error=1e-2)]
     ds = integrator_study(SCENE, methods, REFERENCE, t_start=2.0, duration=0.1, band=2.0, stiffness_factors=(0.5, 1.0))
     path = str(tmp_path_factory.mktemp("sa") / "integrators_rod.nc")
     ds.to_netcdf(path)
@@ -61,6 +62,9 @@ def test_integrator_study_compares_against_the_reference_and_records_failures(in
     msg = str(broken["message"])
     assert bool(broken["failed"]) and ("max_overlap" in msg or "non-finite" in msg), msg
     assert all(np.isnan(float(broken[k])) for k in OBSERVABLES)  # never a number from a run that blew up
+    implicit = ds.isel(method=3)  # labelled by the key that sets its step
+    assert str(implicit["method"].values) == "linear_implicit adaptive step_error=0.01" and not bool(implicit["failed"])
+    assert all(np.isfinite(float(implicit[f"{k}_error"])) for k in OBSERVABLES)
     # stiffness factor 1 with the scene's own stepping is the adaptive Euler default run
     assert ds["stiffness_factor"].values.tolist() == [0.5, 1.0]
     assert np.all(np.isfinite(ds["stiffness_Q_yy"]))

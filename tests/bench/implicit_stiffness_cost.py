@@ -17,7 +17,11 @@ import os
 import sys
 
 sys.path.insert(0, os.path.dirname(__file__))
-from stiffness_cost import FACTORS, SCENES, cli, euler_rows, label, scene_factor, scene_name, sweep  # noqa: E402
+from stiffness_cost import FACTORS, cli, euler_rows, label, scene_factor, scene_name, sweep, versus_euler  # noqa: E402
+
+# stiffness_cost.py's scenes, the defaults (the paper's rod rule, the plain chord law) first
+SCENES = (("rod", 4.0, {}), ("ellipse", 2.0, {}), ("ellipse", 2.0, {"ellipse_onset_chord": 0.1}),
+          ("rod", 4.0, {"rod_contact_smoothing": 0.1}))
 
 METHODS = (
     dict(threads=1),                                                  # Euler, adaptive (default)
@@ -49,15 +53,8 @@ def table(rows):
             out.append(f"| {scene} | {label(r)} | {r['factor']:g} |" + " |" * 10 + f" {r['message'][:120]} |")
             continue
         ref = euler.get(scene_factor(r))
-        own = ref is r
-        cells = []
-        for key in OBSERVABLES:
-            if own or ref is None:
-                cells.append(f"{r[key]:.4f}")
-            else:
-                cells.append(f"{r[key] - ref[key]:+.4f}")
-        wall = "1" if own else (f"{r['seconds_per_unit_time'] / ref['seconds_per_unit_time']:.2f}" if ref else "")
-        contact = "1" if own else (f"{r['max_overlap'] / ref['max_overlap']:.2f}" if ref else "")
+        cells, contact = versus_euler(r, ref, OBSERVABLES)
+        wall = f"{r['seconds_per_unit_time'] / ref['seconds_per_unit_time']:.2f}" if ref else ""
         out.append(f"| {scene} | {label(r)} | {r['factor']:g} | {r['steps'] / r['duration']:,.0f} | "
                    f"{r.get('jacobians', 0) / r['duration']:,.0f} | {r.get('rejected', 0)} | "
                    f"{r['seconds_per_unit_time']:.2f} | {wall} | " + " | ".join(cells) +

@@ -17,7 +17,7 @@ import os
 import sys
 
 sys.path.insert(0, os.path.dirname(__file__))
-from stiffness_cost import cli, euler_rows, scene_factor, scene_name, sweep  # noqa: E402
+from stiffness_cost import cli, euler_rows, scene_factor, scene_name, sweep, versus_euler  # noqa: E402
 
 SCENES = (("ellipse", 2.0, {"ellipse_onset_chord": 0.1}), ("ellipse", 2.0, {}),
           ("rod", 4.0, {"rod_contact_smoothing": 0.1}))
@@ -61,13 +61,7 @@ def table(rows):
             out.append(f"| {scene} | {r['factor']:g} | {label(r)} | | | | | | | | {r['message'][:120]} |")
             continue
         ref = euler.get(scene_factor(r))
-        cells = []
-        for key in OBSERVABLES[1:]:
-            if ref is None or ref is r:
-                cells.append(f"{r[key]:.4f}")
-            else:
-                cells.append(f"{r[key] - ref[key]:+.4f}")
-        ratio = f"{r['max_overlap'] / ref['max_overlap']:.2f}" if ref else ""
+        cells, ratio = versus_euler(r, ref, OBSERVABLES[1:])
         out.append(f"| {scene} | {r['factor']:g} | {label(r)} | {r['force_evaluations'] / r['duration']:,.0f} | "
                    f"{r['seconds_per_unit_time']:.2f} | {r['max_overlap']:.4f} | {ratio} | " + " | ".join(cells) + " | |")
     return "\n".join(out) + "\n"

@@ -75,6 +75,15 @@ def scene_factor(r):
     return (r["shape"], r["a_d"], tuple(r["model"].items()), r["factor"])
 
 
+def versus_euler(r, ref, keys):
+    """Table cells of row r against Euler's row ``ref`` at the same scene and factor: the
+    observables ``keys`` as differences (Euler's own value in its row, or where there is
+    no Euler row) and the largest contact as a ratio."""
+    cells = [f"{r[k]:.4f}" if ref is None or ref is r else f"{r[k] - ref[k]:+.4f}" for k in keys]
+    ratio = f"{r['max_overlap'] / ref['max_overlap']:.2f}" if ref else ""
+    return cells, ratio
+
+
 def scene_name(r):
     return f"{r['shape']} {r['a_d']:g}" + "".join(f", {k} = {v}" for k, v in r["model"].items())
 

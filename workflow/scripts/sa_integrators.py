@@ -15,6 +15,8 @@ scene = dict(shape=shape, aspect=float(s["shapes"][shape]), geometry="channel", 
 methods = [dict(integrator=i, step_control="adaptive", dx_max=d) for i in ("euler", "heun") for d in s["dx_max"]]
 methods += [dict(integrator="euler", step_control="fixed", dt_fixed=d) for d in s["dt_fixed"]]
 methods += [dict(integrator="rkc", step_control="fixed", dt_fixed=d) for d in s["rkc_dt_fixed"]]
+methods += [dict(integrator="linear_implicit", step_control="adaptive", step_error=e)
+            for e in s["linear_implicit_step_error"]]
 reference = dict(integrator="heun", step_control="adaptive", dx_max=s["reference_dx_max"])
 ds = integrator_study(scene, methods, reference, s["t_start"], s["duration"], s["band"], s["stiffness_factors"])
 write_dataset(ds, snakemake.output[0])

@@ -2,7 +2,7 @@
 xarray Dataset; ``plots`` charts them. The workflow target ``speed_accuracy`` runs them
 all into ``results/speed_accuracy/``.
 
-- ``integrators``: time stepping (fixed, adaptive, Euler, Heun, Runge-Kutta-Chebyshev) and stiffness, as error
+- ``integrators``: time stepping (fixed, adaptive, Euler, Heun, Runge-Kutta-Chebyshev, linearly implicit Euler) and stiffness, as error
   against wall time per simulated lifetime on one shared colony state;
 - ``tests/oracles/solver_study.py`` (with the oracles it judges by): ellipse intersection solvers, failure rate per adversarial category
   against time per pair;
@@ -23,6 +23,7 @@ DEFAULTS = {
         "dx_max": [0.02, 0.01, 0.005, 0.0025],
         "dt_fixed": [2.5e-4, 5e-5, 2.5e-5, 1.25e-5],
         "rkc_dt_fixed": [5e-3, 2e-3, 1e-3, 5e-4],  # Runge-Kutta-Chebyshev, fixed steps
+        "linear_implicit_step_error": [1e-2, 3e-3, 1e-3],  # linearly implicit Euler, adaptive
         "reference_dx_max": 0.0005,  # Heun, adaptive
         "stiffness_factors": [0.25, 0.5, 1.0, 2.0, 4.0],
     },

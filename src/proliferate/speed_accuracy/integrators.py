@@ -77,7 +77,12 @@ def observables(cfg, st, band):
 
 
 def method_label(m):
-    step = f"dx_max={m['dx_max']:g}" if m["step_control"] == "adaptive" else f"dt={m['dt_fixed']:g}"
+    if m["step_control"] == "fixed":
+        step = f"dt={m['dt_fixed']:g}"
+    elif m["integrator"] in ("euler", "heun"):
+        step = f"dx_max={m['dx_max']:g}"
+    else:  # the methods whose adaptive step is set by an error estimate
+        step = f"step_error={m['step_error']:g}"
     return f"{m['integrator']} {m['step_control']} {step}"
 
 

@@ -10,7 +10,7 @@ from .integrators import OBSERVABLES
 
 METHOD_STYLE = {("euler", "adaptive"): ("tab:blue", "o"), ("heun", "adaptive"): ("tab:orange", "s"),
                 ("euler", "fixed"): ("tab:gray", "^"), ("heun", "fixed"): ("tab:brown", "v"),
-                ("rkc", "fixed"): ("tab:green", "D")}
+                ("rkc", "fixed"): ("tab:green", "D"), ("linear_implicit", "adaptive"): ("tab:red", "P")}
 
 
 def integrator_figure(paths, stem):
