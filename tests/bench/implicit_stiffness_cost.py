@@ -9,8 +9,12 @@ window means of Q_yy, the stress anisotropy and the packing fraction against Eul
 the same scene and factor (Euler's step is set by stability, so at these steps it is the
 accurate one), and the ratio of wall times to Euler's in the same run.
 
-Run: python tests/bench/implicit_stiffness_cost.py OUT.json [DURATION]   (writes OUT.md)
+Run: python tests/bench/implicit_stiffness_cost.py OUT.json [DURATION [SCENES [FACTORS]]]
+     (writes OUT.md; SCENES numbers some of them, e.g. 3,2; FACTORS e.g. 1,16)
      python tests/bench/implicit_stiffness_cost.py --table OUT.json
+The docs' tables (docs/implicit_stiffness_cost*.md) say which scenes, factors and window
+each holds: with the default laws (scenes 0 and 1) the linearised step is no longer
+than Euler's (docs/speed_accuracy.md, section 6), so their full sweep would take hours.
 """
 
 import os
@@ -31,8 +35,12 @@ METHODS = (
 OBSERVABLES = ("Q_yy", "stress_anisotropy", "packing_fraction")
 
 
-def main(path, duration=0.1):
-    sweep(path, SCENES, FACTORS, METHODS, duration, table)
+def main(path, duration=0.1, scenes=None, factors=None):
+    """The sweep over SCENES and FACTORS, or over the scenes numbered in ``scenes``
+    ("0,2") and the ``factors`` given ("1,16")."""
+    chosen = SCENES if scenes is None else [SCENES[int(k)] for k in scenes.split(",")]
+    factors = FACTORS if factors is None else [float(f) for f in factors.split(",")]
+    sweep(path, chosen, factors, METHODS, duration, table)
 
 
 def table(rows):
@@ -63,4 +71,7 @@ def table(rows):
 
 
 if __name__ == "__main__":
-    cli(sys.argv[1:], main, table)
+    if len(sys.argv) > 3:  # OUT.json DURATION SCENES [FACTORS]
+        main(sys.argv[1], float(sys.argv[2]), *sys.argv[3:5])
+    else:
+        cli(sys.argv[1:], main, table)
