@@ -207,11 +207,17 @@ class ImplicitStepper(PoseStepper):
         self.energy_evaluations += 1
         return kinetic_term(n, q, qn, w.mut, w.mur, dt) + contact_energy(n, m, self.grid, x, y, w)
 
-    def _linear_solve(self, J, b):
-        """J x = b by GMRES, right-preconditioned by the diagonal blocks of J."""
+    @staticmethod
+    def _system_solve(J, b, rtol, max_restarts):
+        """``J x = b`` by GMRES(40), right-preconditioned by the diagonal blocks of J;
+        returns (x, relative residual)."""
         indptr, indices, data, inv = J
-        x, _rel = gmres(indptr, indices, data, inv, b, 1e-3, 40, 3)
-        return block_solve(inv, x)
+        y, rel = gmres(indptr, indices, data, inv, b, rtol, 40, max_restarts)
+        return block_solve(inv, y), rel
+
+    def _linear_solve(self, J, b):
+        """Newton's linear solve, to a relative residual of 1e-3."""
+        return self._system_solve(J, b, 1e-3, 3)[0]
 
     def _solve(self, n, qn, g0, g1, dt, scale, w, v_guess):
         """Positions at t + dt; returns (q, v(q), converged): by minimising the
@@ -355,8 +361,9 @@ class LinearImplicitStepper(ImplicitStepper):
     filter weighs it by that change of state, ``dt mu k`` smaller.  Both solves stop at
     a residual of a tenth of ``step_error`` (a length, so the solve's error is stated in
     the same units as the step's; with fixed steps too), the step's solve also at 1e-4
-    of its right-hand side (at short steps the step itself is below ``step_error``).  A solve whose GMRES does not
-    get there, or whose end state is not finite, counts as failed: the step is halved.
+    of its right-hand side (at short steps the step itself is below ``step_error``).
+    A solve whose GMRES does not get there, or whose end state is not finite, counts as
+    failed: the step is halved.
     """
 
     name = "linear_implicit"
@@ -371,7 +378,8 @@ class LinearImplicitStepper(ImplicitStepper):
 
     def __init__(self, engine):
         super().__init__(engine)
-        self._J = None  # the last step's system matrix and scales, for the error estimate
+        # the last step's system matrix and its filter tolerance, for the error estimate
+        self._filter_system = None
 
     def _solve(self, n, qn, g0, g1, dt, scale, w, v_guess):
         counters = np.zeros(8, dtype=np.int64)
@@ -380,7 +388,7 @@ class LinearImplicitStepper(ImplicitStepper):
         # a length bound on the solve's displacement error (theta scaled by the
         # largest bounding radius)
         atol = self.solve_fraction * self.step_error / float(np.max(scale))
-        self._J = (J, atol / (0.5 * dt))
+        self._filter_system = (J, atol / (0.5 * dt))
         b = dt * vn
         # at short steps the step itself is below step_error: a relative bound keeps
         # the solve accurate against it (and the method first order at fixed steps)
@@ -389,18 +397,16 @@ class LinearImplicitStepper(ImplicitStepper):
         v, _ = self._velocity(n, q, g1, w, counters)
         return q, v, bool(ok and np.all(np.isfinite(v)))
 
-    @staticmethod
-    def _gmres_solve(J, b, atol):
-        """``J x = b`` by GMRES (right block-Jacobi preconditioning) to a residual of at
-        most ``atol`` (2-norm); returns (x, whether it got there)."""
-        indptr, indices, data, inv = J
+    def _gmres_solve(self, J, b, atol):
+        """``J x = b`` to a residual of at most ``atol`` (2-norm); returns (x, whether
+        it got there)."""
         norm = np.sqrt(_dot(b, b))
         if norm == 0.0:
             return np.zeros_like(b), True
-        x, rel = gmres(indptr, indices, data, inv, b, atol / norm, 40, 5)
-        return block_solve(inv, x), bool(rel * norm <= atol)
+        x, rel = self._system_solve(J, b, atol / norm, 5)
+        return x, bool(rel * norm <= atol)
 
     def _error_change(self, dv):
         """``J^{-1} dv`` (Shampine's filter), solved to a tenth of the error bound."""
-        J, atol = self._J
+        J, atol = self._filter_system
         return self._gmres_solve(J, dv, atol)[0]
