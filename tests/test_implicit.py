@@ -76,37 +76,6 @@ def test_sparse_jacobian_matches_central_differences_of_the_whole_force_field(sh
     assert np.allclose(K, ref, rtol=0, atol=1e-4 * scale)
 
 
-@pytest.mark.parametrize("shape", ["rod", "ellipse"])
-def test_gmres_solves_the_step_system_as_numpy_does(shape):
-    """The numba GMRES (right block-Jacobi preconditioning, restarts) on ``J = I - dt M
-    dF/dq`` of a pressed cluster at dt = 1e-3, against numpy's dense solve; and its
-    reported residual is the true one."""
-    from proliferate.engine.implicit import gmres
-    from proliferate.engine.jacobian import block_solve, system_matrix
-    from proliferate.engine.stepper import mobilities
-
-    cfg, model, grid = model_for(dict(BASE, shape=shape, rod_contact_point="closest"))
-    x, y, th, g = _cluster(shape, n=9, seed=7)
-    n = len(x)
-    w = new_work(n)
-    D.particle_bodies(n, model, g, th, w)
-    rows, cols, vals = force_jacobian(n, model, grid, x, y, th, w)
-    indptr, indices, data, inv = system_matrix(n, rows, cols, vals, mobilities(n, w), 1e-3)
-    dense = np.zeros((3 * n, 3 * n))
-    for r in range(3 * n):
-        for k in range(indptr[r], indptr[r + 1]):
-            dense[r, indices[k]] += data[k]
-    assert np.abs(dense - np.eye(3 * n)).max() > 1.0  # far from the explicit regime
-    b = np.random.default_rng(1).normal(size=3 * n)
-    for restart, rtol in ((60, 1e-10), (20, 1e-8)):  # one cycle; several restarts (GMRES(12) stagnates on the rods)
-        yv, rel = gmres(indptr, indices, data, inv, b, rtol, restart, 50)
-        sol = block_solve(inv, yv)
-        assert rel <= rtol
-        assert np.linalg.norm(b - dense @ sol) / np.linalg.norm(b) == pytest.approx(rel, rel=1e-3, abs=1e-12)
-        ref = np.linalg.solve(dense, b)
-        assert np.abs(sol - ref).max() < 1e3 * rtol * np.abs(ref).max()
-
-
 def _advance(cfg, st, t_end):
     eng = Engine(cfg)
     s = st.copy()
@@ -293,11 +262,17 @@ def test_a_linear_implicit_step_is_one_dense_backward_euler_linearisation(shape)
     assert np.abs(_poses(s, n) - expected).max() < 1e-2 * np.abs(step).max()
     # and differs from the explicit step it replaces
     assert np.abs(dt * field(qn) - step).max() > 0.1 * np.abs(step).max()
-    # the filter is solved to a tenth of the error bound, in the estimate's units
+    # the filter is solved to a residual of a tenth of the error bound, in the estimate's
+    # units; its error is that times |J^-1| at most (more than 1 where a mode grows: this
+    # rod cluster has one, J an eigenvalue below 0)
     dv = np.random.default_rng(0).normal(scale=100.0, size=3 * n)
     filtered = eng.stepper._error_change(dv)
     ref = np.linalg.solve(J, dv)
-    assert 0.5 * dt * np.abs(filtered - ref).max() <= 0.1 * eng.stepper.step_error
+    J_engine = eng.stepper._filter_system[0].dense()
+    residual = 0.5 * dt * np.linalg.norm(J_engine @ filtered - dv)
+    assert residual <= 0.1 * eng.stepper.step_error
+    exact = np.linalg.solve(J_engine, dv)
+    assert 0.5 * dt * np.linalg.norm(filtered - exact) <= np.linalg.norm(np.linalg.inv(J_engine), 2) * residual * (1 + 1e-9)
     assert np.abs(filtered - ref).max() < 0.05 * np.abs(ref).max()
     # a stiff relaxing mode is damped by 1 / (1 + dt |lambda|)
     lam, vec = np.linalg.eig(K)

@@ -21,9 +21,10 @@ is at most ``implicit_tol`` (a length):
   pair kernel, symmetrised (``jacobian.potential_hessian``); the Newton step by
   truncated PCG where that Hessian is positive definite, else with every pair's block
   projected onto the PSD cone and an Armijo line search on E (E falls at every iterate);
-- rods' ``load_centroid`` rule and the smoothed closest rule (not gradients): Newton on the residual with the sparse
-  Jacobian ``J = I - dt M dF/dq``, GMRES right-preconditioned by its 3x3 diagonal blocks,
-  and a backtracking line search on the mean square scaled residual.
+- rods' ``load_centroid`` rule and the smoothed closest rule (not gradients): Newton on
+  the residual with the sparse Jacobian ``J = I - dt M dF/dq``, GMRES right-preconditioned
+  by its block ILU(0) (``engine.block_solve``), and a backtracking line search on the
+  mean square scaled residual.
 
 ``integrator: linear_implicit`` (:class:`LinearImplicitStepper`) takes the first of those
 Newton iterations, from ``q^n``, as the step (linearly implicit Euler), for every law.
@@ -36,16 +37,9 @@ import numpy as np
 from .._numba import jit
 from . import dynamics as D
 from .energy import contact_energy, kinetic_term
-from .jacobian import block_solve, csr_matvec, force_jacobian, hessian_matrix, potential_hessian, system_matrix
+from .block_solve import StepSystem, _dot
+from .jacobian import block_solve, csr_matvec, hessian_matrix, potential_hessian, step_system
 from .stepper import PoseStepper, mobilities
-
-
-@jit()
-def _dot(a, b):
-    s = 0.0
-    for i in range(a.shape[0]):
-        s += a[i] * b[i]
-    return s
 
 
 @jit()
@@ -56,73 +50,6 @@ def _max_abs(a):
         if not (v <= m):  # NaN propagates
             m = v
     return m
-
-
-@jit()
-def _preconditioned_matvec(indptr, indices, data, inv, z):
-    return csr_matvec(indptr, indices, data, block_solve(inv, z))
-
-
-@jit()
-def gmres(indptr, indices, data, inv, b, rtol, restart, max_restarts):
-    """Restarted GMRES for ``J P y = b`` from y = 0, ``J`` in CSR, ``P`` the block-Jacobi
-    preconditioner ``inv`` (right preconditioning: the residual is J's own); serial
-    dot products, so the same result for any thread count.  Returns (y, relative
-    residual); the solution of ``J x = b`` is ``block_solve(inv, y)``."""
-    n = b.shape[0]
-    x = np.zeros(n)
-    beta0 = np.sqrt(_dot(b, b))
-    if beta0 == 0.0:
-        return x, 0.0
-    r = b.copy()
-    rel = 1.0
-    V = np.zeros((restart + 1, n))
-    H = np.zeros((restart + 1, restart))
-    g = np.zeros(restart + 1)  # Givens-rotated right-hand side
-    cs = np.zeros(restart)
-    sn = np.zeros(restart)
-    for _ in range(max_restarts):
-        beta = np.sqrt(_dot(r, r))
-        V[:, :] = 0.0
-        H[:, :] = 0.0
-        g[:] = 0.0
-        V[0] = r / beta
-        g[0] = beta
-        k_used = 0
-        for k in range(restart):
-            w = _preconditioned_matvec(indptr, indices, data, inv, V[k])
-            for j in range(k + 1):
-                H[j, k] = _dot(w, V[j])
-                w = w - H[j, k] * V[j]
-            H[k + 1, k] = np.sqrt(_dot(w, w))
-            for j in range(k):  # apply the earlier rotations to the new column
-                t = cs[j] * H[j, k] + sn[j] * H[j + 1, k]
-                H[j + 1, k] = -sn[j] * H[j, k] + cs[j] * H[j + 1, k]
-                H[j, k] = t
-            den = np.hypot(H[k, k], H[k + 1, k])
-            if den == 0.0:
-                cs[k], sn[k] = 1.0, 0.0
-            else:
-                cs[k], sn[k] = H[k, k] / den, H[k + 1, k] / den
-            breakdown = H[k + 1, k]
-            H[k, k] = cs[k] * H[k, k] + sn[k] * H[k + 1, k]
-            H[k + 1, k] = 0.0
-            g[k + 1] = -sn[k] * g[k]
-            g[k] = cs[k] * g[k]
-            k_used = k + 1
-            rel = abs(g[k + 1]) / beta0
-            if breakdown == 0.0 or rel <= rtol:
-                break
-            V[k + 1] = w / breakdown
-        y = np.zeros(k_used)
-        for i in range(k_used - 1, -1, -1):  # back substitution
-            y[i] = (g[i] - _dot(H[i, i + 1:k_used], y[i + 1:k_used])) / H[i, i]
-        for i in range(k_used):
-            x = x + y[i] * V[i]
-        if rel <= rtol:
-            break
-        r = b - _preconditioned_matvec(indptr, indices, data, inv, x)
-    return x, rel
 
 
 def _truncated_pcg(matvec, precond, g, rtol, max_iter):
@@ -175,14 +102,12 @@ class ImplicitStepper(PoseStepper):
 
     # -- one Newton solve ----------------------------------------------------------
     def _jacobian(self, n, q, g1, dt, w):
-        """J = I - dt M dF/dq at q (CSR) and its block-Jacobi preconditioner."""
+        """J = I - dt M dF/dq at q, in blocks, with its ILU(0) factors (``StepSystem``)."""
         m = self.model
         x, y, th = self._poses(n, q)
         D.particle_bodies(n, m, g1, th, w)
-        rows, cols, vals = force_jacobian(n, m, self.grid, x, y, th, w)
         self.jacobians += 1
-        mob = mobilities(n, w)
-        return system_matrix(n, rows, cols, vals, mob, dt)
+        return StepSystem(*step_system(n, m, self.grid, x, y, th, w, mobilities(n, w), dt))
 
     def _hessians(self, n, q, g1, dt, w):
         """The contact potential's Hessian at q: COO (rows, cols, values, values
@@ -208,16 +133,9 @@ class ImplicitStepper(PoseStepper):
         return kinetic_term(n, q, qn, w.mut, w.mur, dt) + contact_energy(n, m, self.grid, x, y, w)
 
     @staticmethod
-    def _system_solve(J, b, rtol, max_restarts):
-        """``J x = b`` by GMRES(40), right-preconditioned by the diagonal blocks of J;
-        returns (x, relative residual)."""
-        indptr, indices, data, inv = J
-        y, rel = gmres(indptr, indices, data, inv, b, rtol, 40, max_restarts)
-        return block_solve(inv, y), rel
-
-    def _linear_solve(self, J, b):
+    def _linear_solve(J, b):
         """Newton's linear solve, to a relative residual of 1e-3."""
-        return self._system_solve(J, b, 1e-3, 3)[0]
+        return J.solve(b, 1e-3, 3)[0]
 
     def _solve(self, n, qn, g0, g1, dt, scale, w, v_guess):
         """Positions at t + dt; returns (q, v(q), converged): by minimising the
@@ -403,7 +321,7 @@ class LinearImplicitStepper(ImplicitStepper):
         norm = np.sqrt(_dot(b, b))
         if norm == 0.0:
             return np.zeros_like(b), True
-        x, rel = self._system_solve(J, b, atol / norm, 5)
+        x, rel = J.solve(b, atol / norm, 5)
         return x, bool(rel * norm <= atol)
 
     def _error_change(self, dv):

@@ -3,8 +3,10 @@ integrator's Newton steps.
 
 Each touching pair contributes four 3x3 blocks (forces and torques of both particles
 against the pose (x, y, theta) of either), from forward differences of the pair kernel
-itself: six extra kernel calls per touching pair, each pair written to its own rows
-(bit-identical for any thread count).  Side walls add a diagonal block per particle.
+itself: four extra kernel calls per touching pair (the pose of i nudged along x, y and
+theta, of j along theta; a pair depends on the two positions only through r_j - r_i, so
+the derivatives along j's position are minus those along i's), each pair written to its
+own rows (bit-identical for any thread count).  Side walls add a diagonal block per particle.
 Unknowns are ordered ``[x_0..x_{n-1}, y_0.., theta_0..]``.
 """
 
@@ -53,6 +55,12 @@ def _pair_blocks(n, shape, rc, stiffness, smoothing, x, y, th, c, s, hx, hy, fir
                     continue
                 for side in range(2):
                     for dof in range(3):
+                        if side == 1 and dof < 2:
+                            # the pair's forces and torques depend on r_j - r_i only:
+                            # d/dr_j = -d/dr_i, no kernel call
+                            for c4 in range(4):
+                                out[q, 1, dof, c4] = -out[q, 0, dof, c4]
+                            continue
                         h = h_ang if dof == 2 else h_pos
                         xi_, yi_, ci_, si_ = x[i], y[i], c[i], s[i]
                         xj_, yj_, cj_, sj_ = xj, y[j], c[j], s[j]
@@ -152,9 +160,10 @@ def _wall_blocks(n, m, x, y, th, hx, hy, h_pos, h_ang):
 
 
 @jit(calls_parallel=True)
-def force_jacobian(n, m, grid, x, y, th, w):
-    """COO triplets of dF/dq at the state (``w`` must hold its bodies: particle_bodies
-    of the same state)."""
+def _difference_blocks(n, m, grid, x, y, th, w):
+    """The forward-difference blocks of every touching pair and wall contact at the state
+    (``w`` must hold its bodies): (first, pj, pair blocks, pair kinds, wall blocks,
+    touches a wall), shared by the Jacobian, the step system and the Hessian."""
     x0, y0, cell, nx, ny = grid.x0, grid.y0, grid.cell, grid.nx, grid.ny
     if grid.grows and n > 0:
         x0, y0, cell, nx, ny = grid_around(n, x, y, grid.cell)
@@ -164,6 +173,14 @@ def force_jacobian(n, m, grid, x, y, th, w):
     blocks, kind = _pair_blocks(n, m.shape, m.rc, m.stiffness, m.smoothing, x, y, th, w.c, w.s, w.hx, w.hy,
                                 first, pj, pdx, h_pos, h_ang)
     wall_blocks, has_wall = _wall_blocks(n, m, x, y, th, w.hx, w.hy, h_pos, h_ang)
+    return first, pj, blocks, kind, wall_blocks, has_wall
+
+
+@jit(calls_parallel=True)
+def force_jacobian(n, m, grid, x, y, th, w):
+    """COO triplets of dF/dq at the state (``w`` must hold its bodies: particle_bodies
+    of the same state)."""
+    first, pj, blocks, kind, wall_blocks, has_wall = _difference_blocks(n, m, grid, x, y, th, w)
     return _assemble(n, first, pj, blocks, kind, wall_blocks, has_wall)
 
 
@@ -202,17 +219,106 @@ def _csr_with_diagonal(n, rows, cols, vals, diag):
 
 
 @jit()
-def system_matrix(n, rows, cols, vals, mob, dt):
-    """CSR of ``J = I - dt diag(mob) K`` (K the COO triplets of dF/dq) and the inverses
-    of its 3x3 diagonal blocks (per particle: the block-Jacobi preconditioner)."""
-    scaled = np.empty(vals.shape[0])
-    for k in range(vals.shape[0]):
-        scaled[k] = -dt * mob[rows[k]] * vals[k]
-    indptr, indices, data, blocks = _csr_with_diagonal(n, rows, cols, scaled, np.ones(3 * n))
-    inv = np.empty((n, 3, 3))
+def _block_pattern(n, first, pj, kind):
+    """Block-CSR pattern of J over the touching pairs: each particle's own block and one
+    per partner, sorted by column (duplicates merged).  Returns (bptr, bcol, the block
+    of each particle's diagonal, of each pair's (i, j) and of its (j, i))."""
+    npairs = first[n]
+    count = np.ones(n + 1, dtype=np.int64)
+    count[n] = 0
     for i in range(n):
-        inv[i] = np.linalg.inv(blocks[i])
-    return indptr, indices, data, inv
+        for q in range(first[i], first[i + 1]):
+            if kind[q] != PAIR_NONE:
+                count[i] += 1
+                count[pj[q]] += 1
+    start = np.zeros(n + 1, dtype=np.int64)
+    for i in range(n):
+        start[i + 1] = start[i] + count[i]
+    col = np.empty(start[n], dtype=np.int64)
+    fill = start[:n].copy()
+    entry_ij = np.full(npairs, -1, dtype=np.int64)
+    entry_ji = np.full(npairs, -1, dtype=np.int64)
+    for i in range(n):
+        col[fill[i]] = i
+        fill[i] += 1
+    for i in range(n):
+        for q in range(first[i], first[i + 1]):
+            if kind[q] != PAIR_NONE:
+                j = pj[q]
+                col[fill[i]] = j
+                entry_ij[q] = fill[i]
+                fill[i] += 1
+                col[fill[j]] = i
+                entry_ji[q] = fill[j]
+                fill[j] += 1
+    block_of = np.empty(start[n], dtype=np.int64)
+    bptr = np.zeros(n + 1, dtype=np.int64)
+    bcol = np.empty(start[n], dtype=np.int64)
+    nb = 0
+    for i in range(n):
+        order = np.argsort(col[start[i]:start[i + 1]], kind="mergesort")
+        last = -1
+        for t in order:
+            e = start[i] + t
+            if col[e] != last:
+                last = col[e]
+                bcol[nb] = last
+                nb += 1
+            block_of[e] = nb - 1
+        bptr[i + 1] = nb
+    diag = np.empty(n, dtype=np.int64)
+    for i in range(n):
+        diag[i] = block_of[start[i]]
+    ij = np.full(npairs, -1, dtype=np.int64)
+    ji = np.full(npairs, -1, dtype=np.int64)
+    for q in range(npairs):
+        if entry_ij[q] >= 0:
+            ij[q] = block_of[entry_ij[q]]
+            ji[q] = block_of[entry_ji[q]]
+    return bptr, bcol[:nb].copy(), diag, ij, ji
+
+
+@jit()
+def _assemble_system(n, first, pj, blocks, kind, wall_blocks, has_wall, mob, dt):
+    """Block CSR (bptr, bcol, vals) of ``J = I - dt diag(mob) dF/dq`` from the pair and
+    wall blocks, summed in a fixed order (pairs in list order, then walls)."""
+    bptr, bcol, diag, ij, ji = _block_pattern(n, first, pj, kind)
+    vals = np.zeros((bcol.shape[0], 3, 3))
+    for i in range(n):
+        for a in range(3):
+            vals[diag[i], a, a] = 1.0
+    for i in range(n):
+        for q in range(first[i], first[i + 1]):
+            if kind[q] == PAIR_NONE:
+                continue
+            j = pj[q]
+            for side in range(2):
+                # the blocks of rows i and j in the column of particle i (side 0) or j
+                bi = diag[i] if side == 0 else ij[q]
+                bj = ji[q] if side == 0 else diag[j]
+                for dof in range(3):
+                    d = blocks[q, side, dof]
+                    # F_i = (fx, fy, tau_i); F_j = (-fx, -fy, tau_j)
+                    vals[bi, 0, dof] -= dt * mob[i] * d[0]
+                    vals[bi, 1, dof] -= dt * mob[n + i] * d[1]
+                    vals[bi, 2, dof] -= dt * mob[2 * n + i] * d[2]
+                    vals[bj, 0, dof] += dt * mob[j] * d[0]
+                    vals[bj, 1, dof] += dt * mob[n + j] * d[1]
+                    vals[bj, 2, dof] -= dt * mob[2 * n + j] * d[3]
+    for i in range(n):
+        if has_wall[i]:
+            for dof in range(3):
+                for r in range(3):
+                    vals[diag[i], r, dof] -= dt * mob[r * n + i] * wall_blocks[i, dof, r]
+    return bptr, bcol, vals
+
+
+@jit(calls_parallel=True)
+def step_system(n, m, grid, x, y, th, w, mob, dt):
+    """Block CSR (bptr, bcol, vals) of the implicit step's ``J = I - dt M dF/dq`` at the
+    state (``w`` must hold its bodies), from the same pair blocks as ``force_jacobian``."""
+    first, pj, blocks, kind, wall_blocks, has_wall = _difference_blocks(n, m, grid, x, y, th, w)
+    return _assemble_system(n, first, pj, blocks, kind, wall_blocks, has_wall, mob, dt)
 
 
 @jit()
@@ -405,16 +511,8 @@ def potential_hessian(n, m, grid, x, y, th, w):
     """COO triplets of the contact potential's Hessian: (rows, cols, values, values
     projected pair by pair onto the positive semidefinite cone); ``w`` must hold the
     state's bodies."""
-    x0, y0, cell, nx, ny = grid.x0, grid.y0, grid.cell, grid.nx, grid.ny
-    if grid.grows and n > 0:
-        x0, y0, cell, nx, ny = grid_around(n, x, y, grid.cell)
-    first, pj, pdx = candidate_pairs(n, x, y, w.rb, x0, y0, cell, nx, ny, grid.period)
-    h_pos = 1e-7 * m.width
-    h_ang = 1e-7
-    blocks, kind = _pair_blocks(n, m.shape, m.rc, m.stiffness, m.smoothing, x, y, th, w.c, w.s, w.hx, w.hy,
-                                first, pj, pdx, h_pos, h_ang)
+    first, pj, blocks, kind, wall_blocks, has_wall = _difference_blocks(n, m, grid, x, y, th, w)
     h_true, h_proj = _pair_hessians(n, first, pj, blocks, kind, w.rb)
-    wall_blocks, has_wall = _wall_blocks(n, m, x, y, th, w.hx, w.hy, h_pos, h_ang)
     w_true, w_proj = _wall_hessians(n, wall_blocks, has_wall, w.rb)
     return _assemble_hessian(n, first, pj, h_true, h_proj, kind, w_true, w_proj, has_wall)
 
