@@ -21,6 +21,11 @@ def _system(shape, n=9, seed=7, **extra):
     with the scalar Jacobian's dense ``I - dt M K`` assembled independently by numpy."""
     cfg, model, grid = model_for(dict(BASE, shape=shape, rod_contact_point="closest", **extra))
     x, y, th, g = _cluster(shape, n=n, seed=seed)
+    return _system_and_reference(model, grid, x, y, th, g)[:2]
+
+
+def _system_and_reference(model, grid, x, y, th, g):
+    """(StepSystem, the dense ``I - DT M K`` from the scalar COO Jacobian K, K)."""
     n = len(x)
     w = new_work(n)
     D.particle_bodies(n, model, g, th, w)
@@ -29,7 +34,7 @@ def _system(shape, n=9, seed=7, **extra):
     K = np.zeros((3 * n, 3 * n))
     np.add.at(K, (rows, cols), vals)
     ref = np.eye(3 * n) - DT * mob[:, None] * K
-    return StepSystem(*step_system(n, model, grid, x, y, th, w, mob, DT)), ref
+    return StepSystem(*step_system(n, model, grid, x, y, th, w, mob, DT)), ref, K
 
 
 @pytest.mark.parametrize("shape", ["rod", "ellipse"])
@@ -59,16 +64,8 @@ def test_block_assembly_includes_the_side_walls():
     y = np.array([0.0, 0.3, 2.5])
     th = np.array([1.5, 1.6, 0.1])
     g = np.array([0.5, 0.5, 0.5])
-    n = 3
-    w = new_work(n)
-    D.particle_bodies(n, model, g, th, w)
-    mob = mobilities(n, w)
-    rows, cols, vals = force_jacobian(n, model, grid, x, y, th, w)
-    K = np.zeros((3 * n, 3 * n))
-    np.add.at(K, (rows, cols), vals)
-    assert np.abs(K[0::n, 0::n]).max() > 0  # the first rod does touch its wall
-    system = StepSystem(*step_system(n, model, grid, x, y, th, w, mob, DT))
-    ref = np.eye(3 * n) - DT * mob[:, None] * K
+    system, ref, K = _system_and_reference(model, grid, x, y, th, g)
+    assert np.abs(K[0::3, 0::3]).max() > 0  # the first rod does touch its wall (n = 3)
     assert np.allclose(system.dense(), ref, rtol=0, atol=1e-12 * np.abs(ref).max())
 
 
