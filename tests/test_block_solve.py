@@ -126,3 +126,20 @@ def test_gmres_of_a_zero_right_hand_side_is_zero():
     system, ref = _system("ellipse")
     sol, rel = system.solve(np.zeros(ref.shape[0]), 1e-8, 5)
     assert rel == 0.0 and not sol.any()
+
+
+def test_the_cofactor_inverse_of_a_block_is_numpys_and_nan_where_singular():
+    from proliferate.engine.block_solve import _inverse3
+    from numba import njit
+
+    @njit
+    def inverse(a):
+        out = np.empty((3, 3))
+        _inverse3(a, out)
+        return out
+
+    rng = np.random.default_rng(5)
+    for _ in range(20):
+        a = np.eye(3) + rng.normal(scale=3.0, size=(3, 3))
+        assert np.allclose(inverse(a), np.linalg.inv(a), rtol=1e-10, atol=1e-12 * np.abs(np.linalg.inv(a)).max())
+    assert np.isnan(inverse(np.ones((3, 3)))).all()

@@ -21,7 +21,8 @@ from .._numba import jit
 
 
 @jit()
-def _dot(a, b):
+def dot(a, b):
+    """Serial dot product (the same sum for any thread count)."""
     s = 0.0
     for i in range(a.shape[0]):
         s += a[i] * b[i]
@@ -34,6 +35,27 @@ def _block_times(B, v0, v1, v2):
     return (B[0, 0] * v0 + B[0, 1] * v1 + B[0, 2] * v2,
             B[1, 0] * v0 + B[1, 1] * v1 + B[1, 2] * v2,
             B[2, 0] * v0 + B[2, 1] * v1 + B[2, 2] * v2)
+
+
+@jit(inline="always")
+def _inverse3(A, out):
+    """The inverse of a 3x3 block by its cofactors (a LAPACK call per block costs more
+    than the arithmetic); NaN where A is singular, so that a solve with it fails
+    visibly instead of raising."""
+    c00 = A[1, 1] * A[2, 2] - A[1, 2] * A[2, 1]
+    c01 = A[1, 2] * A[2, 0] - A[1, 0] * A[2, 2]
+    c02 = A[1, 0] * A[2, 1] - A[1, 1] * A[2, 0]
+    det = A[0, 0] * c00 + A[0, 1] * c01 + A[0, 2] * c02
+    r = 1.0 / det if det != 0.0 else np.nan
+    out[0, 0] = c00 * r
+    out[1, 0] = c01 * r
+    out[2, 0] = c02 * r
+    out[0, 1] = (A[0, 2] * A[2, 1] - A[0, 1] * A[2, 2]) * r
+    out[1, 1] = (A[0, 0] * A[2, 2] - A[0, 2] * A[2, 0]) * r
+    out[2, 1] = (A[0, 1] * A[2, 0] - A[0, 0] * A[2, 1]) * r
+    out[0, 2] = (A[0, 1] * A[1, 2] - A[0, 2] * A[1, 1]) * r
+    out[1, 2] = (A[0, 2] * A[1, 0] - A[0, 0] * A[1, 2]) * r
+    out[2, 2] = (A[0, 0] * A[1, 1] - A[0, 1] * A[1, 0]) * r
 
 
 @jit()
@@ -97,7 +119,7 @@ def ilu0(bptr, bcol, vals):
                     for a in range(3):
                         for b in range(3):
                             lu[s, a, b] -= L[a, 0] * lu[r, 0, b] + L[a, 1] * lu[r, 1, b] + L[a, 2] * lu[r, 2, b]
-        dinv[i] = np.linalg.inv(lu[dpos[i]])
+        _inverse3(lu[dpos[i]], dinv[i])
         for p in range(bptr[i], bptr[i + 1]):
             where[bcol[p]] = -1
     return lu, dinv, dpos
@@ -143,7 +165,7 @@ def gmres(bptr, bcol, vals, lu, dinv, dpos, b, rtol, restart, max_restarts):
     products.  Returns (x, relative residual |b - J x| / |b|)."""
     size = b.shape[0]
     u = np.zeros(size)  # the preconditioned unknown: x = (LU)^{-1} u
-    beta0 = np.sqrt(_dot(b, b))
+    beta0 = np.sqrt(dot(b, b))
     if beta0 == 0.0:
         return u, 0.0
     r = b.copy()
@@ -155,7 +177,7 @@ def gmres(bptr, bcol, vals, lu, dinv, dpos, b, rtol, restart, max_restarts):
     sn = np.zeros(restart)
     y = np.zeros(restart)
     for _ in range(max_restarts):
-        beta = np.sqrt(_dot(r, r))
+        beta = np.sqrt(dot(r, r))
         if beta == 0.0:  # the last cycle's solution is exact
             rel = 0.0
             break
@@ -168,11 +190,11 @@ def gmres(bptr, bcol, vals, lu, dinv, dpos, b, rtol, restart, max_restarts):
         for k in range(restart):
             w = matvec(bptr, bcol, vals, ilu_solve(bptr, bcol, lu, dinv, dpos, V[k]))
             for j in range(k + 1):  # modified Gram-Schmidt
-                h = _dot(w, V[j])
+                h = dot(w, V[j])
                 H[j, k] = h
                 for t in range(size):
                     w[t] -= h * V[j, t]
-            H[k + 1, k] = np.sqrt(_dot(w, w))
+            H[k + 1, k] = np.sqrt(dot(w, w))
             for j in range(k):  # apply the earlier rotations to the new column
                 t = cs[j] * H[j, k] + sn[j] * H[j + 1, k]
                 H[j + 1, k] = -sn[j] * H[j, k] + cs[j] * H[j + 1, k]

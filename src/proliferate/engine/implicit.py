@@ -37,7 +37,7 @@ import numpy as np
 from .._numba import jit
 from . import dynamics as D
 from .energy import contact_energy, kinetic_term
-from .block_solve import StepSystem, _dot
+from .block_solve import StepSystem, dot
 from .jacobian import block_solve, csr_matvec, hessian_matrix, potential_hessian, step_system
 from .stepper import PoseStepper, mobilities
 
@@ -60,20 +60,20 @@ def _truncated_pcg(matvec, precond, g, rtol, max_iter):
     r = -g
     z = precond(r)
     p = z.copy()
-    rz = _dot(r, z)
+    rz = dot(r, z)
     rz0 = rz
     for k in range(max_iter):
         if not (rz > rtol * rtol * rz0):
             break
         Hp = matvec(p)
-        kappa = _dot(p, Hp)
+        kappa = dot(p, Hp)
         if not (kappa > 0.0):
             return (p if k == 0 else d), True
         alpha = rz / kappa
         d = d + alpha * p
         r = r - alpha * Hp
         z = precond(r)
-        rz_new = _dot(r, z)
+        rz_new = dot(r, z)
         p = z + (rz_new / rz) * p
         rz = rz_new
     return d, False
@@ -154,7 +154,7 @@ class ImplicitStepper(PoseStepper):
             v, _ = self._velocity(n, q, g1, w, scratch)
             R = q - qn - dt * v
             sR = scale * R
-            return v, R, _max_abs(sR), _dot(sR, sR)
+            return v, R, _max_abs(sR), dot(sR, sR)
 
         return residual
 
@@ -191,17 +191,17 @@ class ImplicitStepper(PoseStepper):
             # with a backtracking line search
             qt = None
             d, negative = self._newton_direction(n, rows, cols, h_true, mob, dt, grad)
-            slope = _dot(grad, d)
+            slope = dot(grad, d)
             if not negative and slope < 0.0:
                 Et = potential(q + d)
                 if Et <= E + 1e-4 * slope:
                     qt = q + d
             if qt is None:
                 d, _neg = self._newton_direction(n, rows, cols, h_proj, mob, dt, grad)
-                slope = _dot(grad, d)
+                slope = dot(grad, d)
                 if not (slope < 0.0):  # rounding only: preconditioned steepest descent
                     d = -grad * dt * mob
-                    slope = _dot(grad, d)
+                    slope = dot(grad, d)
                 qt, Et = self._line_search(q, d, E, slope, r_sq, potential, residual)
                 if qt is None:
                     return q, v, False
@@ -310,7 +310,7 @@ class LinearImplicitStepper(ImplicitStepper):
         b = dt * vn
         # at short steps the step itself is below step_error: a relative bound keeps
         # the solve accurate against it (and the method first order at fixed steps)
-        d, ok = self._gmres_solve(J, b, min(atol, self.relative_tol * np.sqrt(_dot(b, b))))
+        d, ok = self._gmres_solve(J, b, min(atol, self.relative_tol * np.sqrt(dot(b, b))))
         q = qn + d
         v, _ = self._velocity(n, q, g1, w, counters)
         return q, v, bool(ok and np.all(np.isfinite(v)))
@@ -318,7 +318,7 @@ class LinearImplicitStepper(ImplicitStepper):
     def _gmres_solve(self, J, b, atol):
         """``J x = b`` to a residual of at most ``atol`` (2-norm); returns (x, whether
         it got there)."""
-        norm = np.sqrt(_dot(b, b))
+        norm = np.sqrt(dot(b, b))
         if norm == 0.0:
             return np.zeros_like(b), True
         x, rel = J.solve(b, atol / norm, 5)
