@@ -170,8 +170,12 @@ def test_force_is_continuous_in_the_overlap(kind, ad, gg, depth):
             return _forces(kind, (0.0, 0.0, 0.0, L, W, R), (0.0, W - h, 0.0, L, W, R))[0]
         return _forces(kind, (0.0, 0.0, 0.0, L, W), (0.0, W - h, 0.0, L, W))[0]
 
-    # at first touch: nothing, up to the tangency chord ~ sqrt(eps) W of the ellipses
-    assert np.hypot(*push(0.0)) <= 100.0 * 1e-7 * W
+    # at first touch: nothing, up to the ellipses' tangency chord from rounding, about
+    # 2 sqrt(rho delta) for curvature radius rho = (L/2)^2 / (W/2) where they touch and a
+    # separation error delta ~ eps W: 1e-7 sqrt(rho W) (with W alone in place of
+    # sqrt(rho W), long ellipses near division exceeded it: a_d 7.8, g 0.875, by 1.09x)
+    rho = (L / 2) ** 2 / (W / 2)
+    assert np.hypot(*push(0.0)) <= 100.0 * 1e-7 * np.sqrt(rho * W)
     f1, f2 = push(h), push(h * (1 + 1e-6))
     assert abs(f1[0]) <= 1e-9 * abs(f1[1])  # along the line of centres
     assert f1[1] < 0 and f2[1] < f1[1]  # particle 1 is pushed down, harder when deeper
