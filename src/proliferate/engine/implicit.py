@@ -315,7 +315,8 @@ class LinearImplicitStepper(ImplicitStepper):
         v, _ = self._velocity(n, q, g1, w, counters)
         return q, v, bool(ok and np.all(np.isfinite(v)))
 
-    def _gmres_solve(self, J, b, atol):
+    @staticmethod
+    def _gmres_solve(J, b, atol):
         """``J x = b`` to a residual of at most ``atol`` (2-norm); returns (x, whether
         it got there)."""
         norm = np.sqrt(dot(b, b))
