@@ -334,3 +334,80 @@ def test_touching_pairs_match_polygon_outlines(shape):
 
 def test_folded_angle():
     assert np.allclose(folded_angle_deg([0.1, 3.0, 1.0], [0.1 + np.pi, 0.0, 1.0 + np.pi / 2]), [0.0, np.degrees(np.pi - 3.0), 90.0])
+
+
+def _brute_force_mu_interval(r, c):
+    """Naive reference for mu's profile interval: on a grid of phi, (a, omega) refitted
+    from several cold starts (no warm start, no root finder); the interval's ends are
+    where the profile cost, interpolated linearly, crosses min + s2/2."""
+    from scipy.optimize import least_squares
+
+    f_scale = 0.1 * np.std(c)
+
+    def cost_at(phi):
+        best = np.inf
+        for a0 in (1.0,):
+            for om0 in (0.05, 0.2, 0.8):
+                res = least_squares(lambda q: q[0] * np.exp(-q[1] * np.cos(phi) * r) * np.cos(q[1] * r * np.sin(phi)) - c,
+                                    [a0, om0], bounds=([-np.inf, 1e-12], [np.inf, np.inf]), loss="soft_l1", f_scale=f_scale)
+                best = min(best, res.cost)
+        return best
+
+    phis = np.linspace(0.0, 1.4, 281)
+    prof = np.array([cost_at(p) for p in phis])
+    k = int(np.argmin(prof))
+    level = prof[k] + prof[k] / max(len(r) - 3, 1)  # min + s2/2, s2 = 2 cost / dof
+
+    def crossing(idx):
+        for i0, i1 in zip(idx[:-1], idx[1:]):
+            if prof[i1] > level:
+                return phis[i0] + (level - prof[i0]) / (prof[i1] - prof[i0]) * (phis[i1] - phis[i0])
+        return phis[idx[-1]]
+
+    phi_lo = crossing(list(range(k, -1, -1))) if k > 0 else 0.0
+    phi_hi = crossing(list(range(k, len(phis))))
+    return np.cos(phi_hi), np.cos(phi_lo), k == 0 or prof[0] <= level
+
+
+@pytest.mark.parametrize("case", ["interior", "overdamped"])
+def test_mu_interval_equals_a_brute_force_profile(case):
+    """An interior fit (mu = 0.6) and data the model can only reach at its bound: a sum
+    of two decaying exponentials (overdamped, as the ellipses' c(r) looks), fitted at mu = 1."""
+    rng = np.random.default_rng(5)
+    r = np.linspace(0.5, 20, 40)
+    clean = damped_oscillation(r, 0.7, 0.25, 0.6) if case == "interior" else 0.5 * np.exp(-0.15 * r) + 0.3 * np.exp(-r)
+    c = clean + rng.normal(0, 0.01, r.size)
+    fit = fit_damped_oscillation(r, c)
+    low, high, at_bound = _brute_force_mu_interval(r, c)
+    assert fit["mu_at_bound"] == at_bound == (case == "overdamped")
+    assert fit["mu_low"] == pytest.approx(low, abs=2e-3)
+    assert fit["mu_high"] == pytest.approx(high, abs=2e-3)
+    assert fit["mu_low"] < fit["mu"] <= fit["mu_high"] <= 1.0
+    if case == "overdamped":
+        assert fit["mu"] == fit["mu_high"] == 1.0 and fit["mu_err"] == pytest.approx(1.0 - fit["mu_low"])
+
+
+def test_mu_interval_at_the_bound_is_robust_to_rounding():
+    """The curvature error of mu at its bound was rounding (1.5e-4 on one machine and
+    5.6e-4 on another for the same run); the profile limit moves with the data, not with
+    the last bits of it."""
+    rng = np.random.default_rng(9)
+    r = np.linspace(0.5, 20, 40)
+    c = 0.5 * np.exp(-0.15 * r) + 0.3 * np.exp(-r) + rng.normal(0, 0.01, r.size)
+    fit = fit_damped_oscillation(r, c)
+    nudged = fit_damped_oscillation(r, c * (1.0 + 1e-12 * rng.normal(size=c.size)))
+    assert fit["mu_at_bound"] and nudged["mu_at_bound"]
+    assert 0.0 < fit["mu_err"] < 0.5
+    assert nudged["mu_err"] == pytest.approx(fit["mu_err"], rel=1e-5)
+
+
+def test_mu_interval_covers_the_truth_about_one_standard_error_of_the_time():
+    """60 noisy copies of an interior case (mu = 0.6): a one-standard-error interval
+    contains the truth in 68% of them; binomial spread of 60 draws about 6%."""
+    rng = np.random.default_rng(7)
+    r = np.linspace(0.5, 25, 60)
+    hits = 0
+    for _ in range(60):
+        fit = fit_damped_oscillation(r, damped_oscillation(r, 0.7, 0.25, 0.6) + rng.normal(0, 0.01, r.size))
+        hits += fit["mu_low"] <= 0.6 <= fit["mu_high"]
+    assert 0.68 - 3 * 0.06 <= hits / 60 <= 0.68 + 3 * 0.06

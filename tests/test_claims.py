@@ -127,3 +127,27 @@ def test_report_has_one_row_per_claim_and_survives_missing_aggregates():
     for line in table:  # every row has its seven cells: pipes in the text are escaped
         assert len([c for c in line.replace("\\|", "").split("|")]) == 9
     assert "aggregate missing" in text  # no disk, packing or local-velocity aggregate here
+
+
+def _disk_fit(mu, mu_low, at_bound, seeds=(0,)):
+    """A disk aggregate holding only the ellipses' pooled fit of mu (rods at mu = 0.5)."""
+    shapes = ["ellipse", "rod"]
+    grid = lambda v: np.array([[v if s == "ellipse" else 0.5 for _ in ASPECTS] for s in shapes])  # noqa: E731
+    ds = xr.Dataset({"fit_mu": (("shape", "a_d"), grid(mu)), "fit_mu_err": (("shape", "a_d"), grid(mu - mu_low)),
+                     "fit_mu_low": (("shape", "a_d"), grid(mu_low)), "fit_mu_at_bound": (("shape", "a_d"), grid(float(at_bound))),
+                     "corr_mu": (("shape", "a_d", "seed"), grid(mu)[..., None] * np.ones(len(seeds)))},
+                    coords={"shape": shapes, "a_d": ASPECTS, "seed": list(seeds)})
+    return ds
+
+
+def test_critical_damping_at_the_bound_is_decided_by_its_one_sided_limit():
+    """mu = 1 at its bound: the one-sided profile limit decides, and the row says the fit
+    sits at its bound instead of printing a symmetric error."""
+    rows, _ = C.evaluate({"disk": _disk_fit(1.0, 0.99, True)})
+    r = _row(rows, "ellipses_critical")
+    assert r["verdict"] == C.HOLDS and all("at its bound, - 0.01" in e.label for e in r["effects"])
+    rows, _ = C.evaluate({"disk": _disk_fit(1.0, 0.94, True)})
+    assert _row(rows, "ellipses_critical")["verdict"] == C.OPEN  # 0.05 above 0.95, within 2 x 0.06
+    rows, _ = C.evaluate({"disk": _disk_fit(0.80, 0.78, False)})
+    r = _row(rows, "ellipses_critical")
+    assert r["verdict"] == C.FAILS and "±" in r["effects"][0].label

@@ -75,7 +75,7 @@ class Result:
         if all(v == HOLDS for v in verdicts):
             return HOLDS, f"every effect beyond {SIGMAS:g} s (s: {', '.join(kinds)})"
         if any(not np.isfinite(e.noise) for e in self.effects):
-            return OPEN, "no noise estimate (one seed, or a fit at its bound): run more seeds"
+            return OPEN, "no noise estimate (one seed, or a noiseless fit): run more seeds"
         weak = [e.label for e in self.effects if e.verdict == OPEN]
         return OPEN, f"within {SIGMAS:g} s: {'; '.join(weak)} (s: {', '.join(kinds)})"
 
@@ -311,8 +311,9 @@ def _global_order(agg):
 
 def _fit(dk, name, shape, a):
     """A pooled-fit parameter and its noise: the larger of the fit's standard error and,
-    with two or more seeds, the standard error of the seeds' own fits.  A zero fit error
-    (a parameter at its bound, mu = 1) is no estimate: NaN."""
+    with two or more seeds, the standard error of the seeds' own fits.  For mu the fit's
+    error is the distance to the end of its profile interval, one-sided where the fit sits
+    at its bound mu = 1.  A zero fit error (a noiseless fit) is no estimate: NaN."""
     v = float(dk[name].sel(shape=shape, a_d=a))
     e = float(dk[f"{name}_err"].sel(shape=shape, a_d=a))
     e = e if e > 0 else math.nan
@@ -329,7 +330,9 @@ def _ellipses_critical(agg):
     for a in _aspects(dk, "ellipse", "fit_mu"):
         if a >= 2.0 or a <= 0.5:
             mu, e = _fit(dk, "fit_mu", "ellipse", a)
-            effects.append(_effect(f"a_d={a:g}: mu = {mu:.3f} ± {e:.2g} against 0.95", mu - 0.95, e, "fit and seed standard error"))
+            at_bound = "fit_mu_at_bound" in dk and bool(dk["fit_mu_at_bound"].sel(shape="ellipse", a_d=a) == 1)
+            shown = f"mu = {mu:.3f} at its bound, - {e:.2g}" if at_bound else f"mu = {mu:.3f} ± {e:.2g}"
+            effects.append(_effect(f"a_d={a:g}: {shown} against 0.95", mu - 0.95, e, "fit and seed standard error"))
             runs.add(("disk", "ellipse", a))
     return effects, runs, "needs anisotropic a_d"
 
@@ -530,7 +533,7 @@ CLAIMS = [
     Claim("rods_tip_side_peak", "3D", "rods with a_d < 2 show a second peak of touching-pair angles at 90 degrees",
           "the density in the last angle bin above its dip between 45 and 80 degrees", "disk.pair_angle_density", _rods_tip_side_peak, shapes=('rod',)),
     Claim("ellipses_critical", "3F", "ellipses' correlations decay overdamped, at critical damping mu = 1",
-          "pooled-fit mu >= 0.95 at every a_d >= 2 or <= 0.5", "disk.fit_mu, disk.fit_mu_err", _ellipses_critical, shapes=('ellipse',)),
+          "pooled-fit mu >= 0.95 at every a_d >= 2 or <= 0.5", "disk.fit_mu, disk.fit_mu_err, disk.fit_mu_at_bound", _ellipses_critical, shapes=('ellipse',)),
     Claim("ellipse_decay_grows", "3F", "the ellipses' decay length 1/omega grows strongly with anisotropy",
           "pooled-fit omega at |log a_d| >= log 2 below omega at the a_d nearest 4/3", "disk.fit_omega, disk.fit_omega_err",
           _ellipse_decay_grows, shapes=('ellipse',)),

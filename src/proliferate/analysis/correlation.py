@@ -9,9 +9,11 @@ minimum image across a periodic side), and the fit
 """
 
 import numpy as np
-from scipy.optimize import least_squares
+from scipy.optimize import brentq, least_squares
 
 from ..engine.neighbours import candidate_pairs, point_grid
+
+PHI_MAX = np.pi / 2 - 1e-9  # mu = cos(phi) > 0: an undamped oscillation is outside the model
 
 
 def pairs_within(x, y, r_max, period_x=None):
@@ -67,8 +69,11 @@ def fit_damped_oscillation(r, c, weights=None):
     ``mu = cos(phi)`` with ``phi in [0, pi/2)`` is fitted, so the critically damped case
     ``mu = 1`` is an interior-smooth point rather than a singular bound.  A soft-L1 loss
     keeps noisy tails from dominating; several starts, the best kept.  Returns a dict
-    with ``a, omega, mu`` and their standard errors ``a_err, omega_err, mu_err`` (for
-    ``mu`` the change when ``phi`` moves by one standard error), ``cost``, and
+    with ``a, omega, mu`` and their standard errors ``a_err, omega_err`` (from the
+    curvature of the cost), ``mu``'s one-standard-error interval ``mu_low, mu_high`` from
+    the profile of the cost in ``phi`` (``mu_at_bound``: the interval reaches mu = 1, so
+    ``mu_high`` is the bound, not a measurement) and ``mu_err``, the larger distance from
+    ``mu`` to an end of that interval (one-sided at the bound), ``cost``, and
     ``resolved``: whether the decay length ``1/(omega mu)`` reaches the bin spacing (if
     not, c(r) dies within one bin and ``a`` is an extrapolation, not a measurement).
     """
@@ -92,13 +97,14 @@ def fit_damped_oscillation(r, c, weights=None):
     # decay length guess: where |c| first drops below a0/e
     below = np.nonzero(np.abs(c) < abs(a0) / np.e)[0]
     ell = r[below[0]] if len(below) else r.max()
+    f_scale = 0.1 * max(np.std(c), 1e-12)
     best = None
     for phi0 in (0.0, 0.4, 0.8, 1.2):
         for scale in (0.5, 1.0, 2.0):
             p0 = [a0, 1.0 / max(scale * ell * max(np.cos(phi0), 0.3), 1e-6), phi0]
             try:
-                res = least_squares(resid, p0, bounds=([-np.inf, 1e-12, 0.0], [np.inf, np.inf, np.pi / 2 - 1e-9]),
-                                    loss="soft_l1", f_scale=0.1 * max(np.std(c), 1e-12))
+                res = least_squares(resid, p0, bounds=([-np.inf, 1e-12, 0.0], [np.inf, np.inf, PHI_MAX]),
+                                    loss="soft_l1", f_scale=f_scale)
             except ValueError:
                 continue
             if best is None or res.cost < best.cost:
@@ -113,10 +119,41 @@ def fit_damped_oscillation(r, c, weights=None):
     except np.linalg.LinAlgError:
         err = np.full(3, np.nan)
     mu = float(np.cos(phi))
-    dphi = err[2]
-    mu_err = float(max(abs(np.cos(max(phi - dphi, 0.0)) - mu), abs(np.cos(min(phi + dphi, np.pi / 2)) - mu)))
+    # mu's error from the profile of the cost in phi, not from the curvature: near the
+    # bound mu = 1 (phi = 0) the model depends on phi only at second order, so the
+    # curvature there is zero or rounding (it gave 1.5e-4 on one machine, 5.6e-4 on
+    # another for the same data) while the profile is a well-posed one-sided limit.
+    phi_lo, phi_hi = _profile_interval(resid, best.x, best.cost, 0.5 * s2, f_scale, (0.0, PHI_MAX))
+    mu_low, mu_high = float(np.cos(phi_hi)), float(np.cos(phi_lo))
+    mu_err = max(mu - mu_low, mu_high - mu)
     # A decay shorter than the bin spacing is seen in one bin only: its length is an
     # upper bound and the amplitude an extrapolation (a ~ 100 at a_d = 2), not a result.
     resolved = bool(1.0 / (omega * mu) >= np.min(np.diff(np.sort(r))))
     return {"a": float(a), "omega": float(omega), "mu": mu, "a_err": float(err[0]),
-            "omega_err": float(err[1]), "mu_err": mu_err, "cost": float(best.cost), "resolved": resolved}
+            "omega_err": float(err[1]), "mu_err": float(mu_err), "mu_low": mu_low, "mu_high": mu_high,
+            "mu_at_bound": bool(phi_lo == 0.0), "cost": float(best.cost), "resolved": resolved}
+
+
+def _profile_interval(resid, p_best, cost_min, delta, f_scale, phi_range):
+    """The phi interval where the profile cost (the cost minimised over a and omega at
+    fixed phi) stays within ``delta`` of its minimum: one standard error (Delta chi^2 = 1
+    with the noise variance estimated from the residuals).  An end that reaches the
+    parameter's range is returned as that end (phi = 0: the interval reaches mu = 1)."""
+    a, omega, phi = p_best
+
+    def excess(p):
+        res = least_squares(lambda q: resid((q[0], q[1], p)), [a, omega], bounds=([-np.inf, 1e-12], [np.inf, np.inf]),
+                            loss="soft_l1", f_scale=f_scale)
+        return res.cost - cost_min - delta
+
+    if not delta > 0:
+        return phi, phi
+    lo_end, hi_end = phi_range
+    ends = []
+    for end in (lo_end, hi_end):
+        if end == phi or excess(end) <= 0:
+            ends.append(end)  # still within one standard error at the range's end
+        else:
+            ends.append(brentq(excess, min(end, phi), max(end, phi), xtol=1e-7))
+    return ends[0], ends[1]
+

@@ -72,6 +72,8 @@ def figure3(disk_nc, snapshots_nc, stem):
             sub = ds.sel(shape=shape)
             m = sub[name].values
             e = sub[f"{name}_err"].values if f"{name}_err" in sub else None
+            if name == "fit_mu" and "fit_mu_low" in sub:  # its profile interval, one-sided at mu = 1
+                e = np.vstack([m - sub["fit_mu_low"].values, sub["fit_mu_high"].values - m])
             ax.errorbar(aspects, m, yerr=e, color=st["color"], marker=st["marker"], label=st["label"], capsize=2)
             # open markers: c(r) died within one bin, the fit is only a bound
             unresolved = sub["fit_resolved"].values < 1

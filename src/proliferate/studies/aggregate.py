@@ -83,6 +83,7 @@ def aggregate_disk(paths):
     their spread between seeds (``*_seed_std``), and the fit of the seed-pooled
     correlation: ``corr_pooled(shape, a_d, r)`` (pair-weighted mean over seeds) and its
     damped-oscillation fit ``fit_a``, ``fit_omega``, ``fit_mu`` with standard errors,
+    ``fit_mu``'s profile interval ``fit_mu_low``, ``fit_mu_high``, ``fit_mu_at_bound``,
     ``fit_decay_length`` = 1/(omega mu) and ``fit_resolved`` (Figure 3E/F)."""
     ds = aggregate_runs(paths)
     ds = with_seed_spread(ds, ["dr_vr", "v_dev", "xi_global", "corr_a", "corr_omega", "corr_mu"])
@@ -91,7 +92,7 @@ def aggregate_disk(paths):
     ds["corr_pooled"] = ((ds["corr"].fillna(0.0) * pairs).sum("seed") / total.where(total > 0)).assign_attrs(
         units="1", long_name="orientation correlation pooled over seeds (pair-weighted)")
     ds["corr_pooled_pairs"] = total.assign_attrs(units="1", long_name="pairs per bin, pooled over frames and seeds")
-    keys = ("a", "omega", "mu", "a_err", "omega_err", "mu_err", "resolved")
+    keys = ("a", "omega", "mu", "a_err", "omega_err", "mu_err", "mu_low", "mu_high", "mu_at_bound", "resolved")
     fits = {k: np.full((ds.sizes["shape"], ds.sizes["a_d"]), np.nan) for k in keys}
     for i, shape in enumerate(ds["shape"].values):
         for j, a_d in enumerate(ds["a_d"].values):
@@ -107,6 +108,10 @@ def aggregate_disk(paths):
     for k in ("a", "omega", "mu"):
         ds[f"fit_{k}"] = (("shape", "a_d"), fits[k], {"units": "1", "long_name": f"fit of the pooled c(r): {long[k]}"})
         ds[f"fit_{k}_err"] = (("shape", "a_d"), fits[f"{k}_err"], {"units": "1", "long_name": f"standard error of fit_{k}"})
+    ds["fit_mu_low"] = (("shape", "a_d"), fits["mu_low"], {"units": "1", "long_name": "lower end of fit_mu's one-standard-error profile interval"})
+    ds["fit_mu_high"] = (("shape", "a_d"), fits["mu_high"], {"units": "1", "long_name": "upper end of fit_mu's one-standard-error profile interval"})
+    ds["fit_mu_at_bound"] = (("shape", "a_d"), fits["mu_at_bound"], {"units": "1", "long_name": "1 if fit_mu's interval reaches the bound mu = 1 (fit_mu_high is then the bound)"})
+    ds["fit_mu_err"].attrs["long_name"] = "larger distance from fit_mu to an end of its profile interval (one-sided at the bound)"
     ds["fit_decay_length"] = (1.0 / (ds["fit_omega"] * ds["fit_mu"])).assign_attrs(
         units="1", long_name="decay length 1/(omega mu) of the pooled fit")
     ds["fit_resolved"] = (("shape", "a_d"), fits["resolved"], {"units": "1", "long_name": "1 if the pooled fit's decay length reaches the bin spacing"})
