@@ -4,7 +4,7 @@ import numpy as np
 
 from proliferate.config import validate
 from proliferate.engine import dynamics as D
-from proliferate.engine.model import N_COUNTERS, Particles, build, new_work
+from proliferate.engine.model import C_CONTACTS, C_WALL_CONTACTS, N_COUNTERS, Particles, build, new_work
 
 
 def model_for(cfg):
@@ -43,4 +43,6 @@ def forces(st, model, grid):
     w = new_work(max(n, 1))
     counters = np.zeros(N_COUNTERS, dtype=np.int64)
     D.velocities(n, model, grid, st["x"], st["y"], st["th"], st["g"], w, counters, True)
-    return {k: getattr(w, k)[:n].copy() for k in ("fx", "fy", "tau", "vx", "vy", "om", "sxx", "syy", "sxy", "L")}
+    out = {k: getattr(w, k)[:n].copy() for k in ("fx", "fy", "tau", "vx", "vy", "om", "sxx", "syy", "sxy", "L")}
+    out["contacts"] = (int(counters[C_CONTACTS]), int(counters[C_WALL_CONTACTS]))  # touching pairs, wall contacts
+    return out

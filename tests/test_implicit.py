@@ -283,6 +283,63 @@ def test_a_linear_implicit_step_is_one_dense_backward_euler_linearisation(shape)
     assert np.abs(damped - mode / (1.0 - dt * lam[k].real)).max() <= 0.2 * eng.stepper.step_error / dt
 
 
+@pytest.mark.parametrize("dt", [1e-7, 1e-3])
+def test_a_failed_estimate_is_filtered_again_where_the_contacts_changed(dt):
+    """The estimate's filter is the step's J (at q^n); an estimate that fails is filtered
+    again through the end state's J if the contact set changed within the step (at
+    dt = 1e-3 this rod cluster gains and loses pairs; at 1e-7 it keeps them), and not if
+    it held.  Against I - dt dv/dq from central differences of the public force field at
+    that state, solved densely."""
+    from proliferate.engine.stepper import outline_speed
+
+    x, y, th, g = _cluster("rod", n=6, seed=11)
+    n = len(x)
+    st = _state(x, y, th, g)
+    cfg = dict(BASE, shape="rod", rod_contact_point="closest", integrator="linear_implicit",
+               step_control="fixed", dt_fixed=dt)
+    s, eng = _advance(cfg, st, dt)
+    _cfg, model, grid = model_for(cfg)
+    g1 = g + dt * st.gamma[:n]
+
+    def field(q):
+        f = forces(state(q[:n], q[n:2 * n], q[2 * n:], g1), model, grid)
+        return np.concatenate([f["vx"], f["vy"], f["om"]]), f["contacts"]
+
+    def dense_J(q):
+        K = np.empty((3 * n, 3 * n))
+        for k in range(3 * n):
+            e = np.zeros(3 * n)
+            e[k] = 1e-6
+            K[:, k] = (field(q + e)[0] - field(q - e)[0]) / 2e-6
+        return np.eye(3 * n) - dt * K
+
+    qn, q_end = _poses(st, n), _poses(s, n)
+    changed = field(qn)[1] != field(q_end)[1]
+    assert changed == (dt == 1e-3)
+    stepper, scale, tol = eng.stepper, np.ones(3 * n), eng.stepper.step_error
+
+    def estimate_with(J, dv):
+        return 0.5 * dt * outline_speed(np.linalg.solve(J, dv), n)
+
+    def engine_J_is(J):
+        got = stepper._filter_system[0].dense()
+        return np.abs(got - J).max() <= 1e-4 * np.abs(J - np.eye(3 * n)).max()
+
+    J_start = dense_J(qn)
+    direction = np.random.default_rng(0).normal(size=3 * n)
+    # (the filter is solved to a residual of 0.1 tol, so a small estimate is known to
+    # about that times |J^-1|, 12.5 here: only that it passes is asserted)
+    small = direction * (0.3 * tol / estimate_with(J_start, direction))
+    assert stepper._estimate(dt, scale, small, n) <= tol  # passes: not filtered again
+    assert engine_J_is(J_start)
+    large = direction * (100.0 * tol / estimate_with(J_start, direction))
+    err = stepper._estimate(dt, scale, large, n)
+    J_filter = dense_J(q_end) if changed else J_start
+    assert engine_J_is(J_filter)
+    assert err == pytest.approx(estimate_with(J_filter, large), rel=0.05)
+    assert changed == (abs(err - 100.0 * tol) > 5.0 * tol)  # a different filter, a different estimate
+
+
 def test_a_linear_solve_that_fails_stops_with_the_documented_error(tmp_path, monkeypatch):
     from proliferate.engine.implicit import LinearImplicitStepper
     monkeypatch.setattr(LinearImplicitStepper, "solve_fraction", 1e-300)  # GMRES can never meet it

@@ -24,7 +24,6 @@ from proliferate.engine import Engine  # noqa: E402
 from proliferate.engine import dynamics as D  # noqa: E402
 from proliferate.engine.jacobian import force_jacobian  # noqa: E402
 from proliferate.engine.model import C_DIVISIONS, C_REMOVED  # noqa: E402
-from proliferate.engine.stepper import outline_speed  # noqa: E402
 from proliferate.shapes import shape as shape_of  # noqa: E402
 
 MODEL = {"rod_contact_smoothing": 0.1}
@@ -54,7 +53,7 @@ def attribute(cfg, st, window):
         if not ok:
             counts["rejected_failed_solve"] += 1
             return q, v1, ok
-        err = 0.5 * dt * outline_speed(scale * stepper._error_change(v1 - v0), n)
+        err = stepper._estimate(dt, scale, v1 - v0, n)  # as the step control takes it
         if err > stepper.step_error:
             counts["rejected"] += 1
             changes = int(eng.counters[C_DIVISIONS] + eng.counters[C_REMOVED])

@@ -39,6 +39,7 @@ from . import dynamics as D
 from .energy import contact_energy, kinetic_term
 from .block_solve import StepSystem, dot
 from .jacobian import block_solve, csr_matvec, hessian_matrix, potential_hessian, step_system
+from .model import C_CONTACTS, C_WALL_CONTACTS, N_COUNTERS
 from .stepper import PoseStepper, mobilities
 
 
@@ -262,6 +263,13 @@ class ImplicitStepper(PoseStepper):
         return q, v, r_max <= self.tol
 
 
+def _contact_set_changed(at_start, at_end):
+    """Whether the touching pairs or wall contacts changed in number between two
+    counted force evaluations (a contact gained and one lost in the same step escape it:
+    the estimate is then filtered as before)."""
+    return at_start[C_CONTACTS] != at_end[C_CONTACTS] or at_start[C_WALL_CONTACTS] != at_end[C_WALL_CONTACTS]
+
+
 class LinearImplicitStepper(ImplicitStepper):
     """Linearly implicit Euler (Rosenbrock-Euler): backward Euler's first Newton
     iteration from ``q^n``, taken as the step.
@@ -296,23 +304,29 @@ class LinearImplicitStepper(ImplicitStepper):
 
     def __init__(self, engine):
         super().__init__(engine)
-        # the last step's system matrix and its filter tolerance, for the error estimate
+        # the last step's system matrix and its filter tolerance, for the error estimate,
+        # and the end state to filter a failed estimate at again (see _estimate)
         self._filter_system = None
+        self._end_state = None
 
     def _solve(self, n, qn, g0, g1, dt, scale, w, v_guess):
-        counters = np.zeros(8, dtype=np.int64)
-        vn, _ = self._velocity(n, qn, g1, w, counters)  # at the end-of-step lengths
+        at_start = np.zeros(N_COUNTERS, dtype=np.int64)
+        vn, _ = self._velocity(n, qn, g1, w, at_start, count=True)  # at the end-of-step lengths
         J = self._jacobian(n, qn, g1, dt, w)
         # a length bound on the solve's displacement error (theta scaled by the
         # largest bounding radius)
         atol = self.solve_fraction * self.step_error / float(np.max(scale))
         self._filter_system = (J, atol / (0.5 * dt))
+        self._end_state = None
         b = dt * vn
         # at short steps the step itself is below step_error: a relative bound keeps
         # the solve accurate against it (and the method first order at fixed steps)
         d, ok = self._gmres_solve(J, b, min(atol, self.relative_tol * np.sqrt(dot(b, b))))
         q = qn + d
-        v, _ = self._velocity(n, q, g1, w, counters)
+        at_end = np.zeros(N_COUNTERS, dtype=np.int64)
+        v, _ = self._velocity(n, q, g1, w, at_end, count=True)
+        if _contact_set_changed(at_start, at_end):
+            self._end_state = (n, q, g1, dt, w)  # for a second estimate (_estimate)
         return q, v, bool(ok and np.all(np.isfinite(v)))
 
     @staticmethod
@@ -329,3 +343,23 @@ class LinearImplicitStepper(ImplicitStepper):
         """``J^{-1} dv`` (Shampine's filter), solved to a tenth of the error bound."""
         J, atol = self._filter_system
         return self._gmres_solve(J, dv, atol)[0]
+
+    def _estimate(self, dt, scale, dv, n):
+        """The filtered estimate; where it fails and the contact set changed within the
+        step, filtered again through J at the end state.
+
+        A contact that starts within the step is a stiff mode the step's J (at q^n) does
+        not have: its force enters the estimate in full although the state it moves is
+        ``1 + dt mu k`` times smaller.  That was the most common cause of rejected
+        attempts (docs/speed_accuracy.md, section 6).  The end state's J has the contact.
+        Only a failed estimate is filtered again, so every step accepted before still is;
+        the second filter can only accept more, and it is meant for gained contacts
+        (where a contact ended, the end state's J lacks a stiff mode the step's had, and
+        damps that particle's change less)."""
+        err = super()._estimate(dt, scale, dv, n)
+        if err > self.step_error and self._end_state is not None:
+            n_end, q, g1, dt_end, w = self._end_state
+            self._end_state = None
+            self._filter_system = (self._jacobian(n_end, q, g1, dt_end, w), self._filter_system[1])
+            err = super()._estimate(dt, scale, dv, n)
+        return err

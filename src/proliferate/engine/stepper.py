@@ -125,6 +125,11 @@ class PoseStepper:
         for the explicit-stage and Newton methods; ``linear_implicit`` filters it."""
         return dv
 
+    def _estimate(self, dt, scale, dv, n):
+        """The step's error estimate, a length: ``dt/2`` times the outline speed of the
+        (filtered) velocity change ``dv`` over the step."""
+        return 0.5 * dt * outline_speed(scale * self._error_change(dv), n)
+
     # -- stepping --------------------------------------------------------------------
     def _adaptive_step(self, st, n, t, t_target, qn, g0, v0, scale, w):
         """One accepted step under the error bound (shorter retries as needed); sets
@@ -138,7 +143,7 @@ class PoseStepper:
             g1 = g0 + dt_step * st.gamma[:n]
             q, v1, ok = self._solve(n, qn, g0, g1, dt_step, scale, w, v0)
             if ok:
-                err = 0.5 * dt_step * outline_speed(scale * self._error_change(v1 - v0), n)
+                err = self._estimate(dt_step, scale, v1 - v0, n)
                 if err <= self.step_error:
                     break
                 factor = max(0.2, 0.9 * np.sqrt(self.step_error / err))
