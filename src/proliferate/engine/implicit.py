@@ -301,6 +301,9 @@ class LinearImplicitStepper(ImplicitStepper):
     # (J = I + dt M H); a growing (buckling) mode amplifies it by 1 / (1 - dt lambda)
     solve_fraction = 0.1
     relative_tol = 1e-4
+    # filter a failed estimate again where the contact set changed (_estimate); off only
+    # in tests/bench/second_filter.py, which measures it against the single filter
+    second_filter = True
 
     def __init__(self, engine):
         super().__init__(engine)
@@ -357,7 +360,7 @@ class LinearImplicitStepper(ImplicitStepper):
         (where a contact ended, the end state's J lacks a stiff mode the step's had, and
         damps that particle's change less)."""
         err = super()._estimate(dt, scale, dv, n)
-        if err > self.step_error and self._end_state is not None:
+        if err > self.step_error and self._end_state is not None and self.second_filter:
             n_end, q, g1, dt_end, w = self._end_state
             self._end_state = None
             self._filter_system = (self._jacobian(n_end, q, g1, dt_end, w), self._filter_system[1])
