@@ -227,17 +227,13 @@ def test_a_solver_that_cannot_converge_stops_with_the_documented_error(tmp_path)
         Run(cfg, str(tmp_path / "a.nc")).run()
 
 
-@pytest.mark.parametrize("shape", ["rod", "ellipse"])
-def test_a_linear_implicit_step_is_one_dense_backward_euler_linearisation(shape):
-    """One step of dt = 1e-3 (about a hundred explicit limits) from a pressed cluster
-    equals ``q^n + (I - dt dv/dq)^{-1} dt v(q^n)``, with v the velocity field at the
-    end-of-step lengths through the public force API and dv/dq its central differences,
-    solved densely by numpy; its error estimate's velocity change is ``(I - dt
-    dv/dq)^{-1}`` of the plain one, against the same dense matrix."""
+def _one_linear_implicit_step(shape, dt):
+    """A pressed six-particle cluster before and after one fixed linear_implicit step of
+    dt, the engine, and the public velocity field at the step's end lengths, q ->
+    (velocities, (touching pairs, wall contacts))."""
     x, y, th, g = _cluster(shape, n=6, seed=11)
     n = len(x)
     st = _state(x, y, th, g)
-    dt = 1e-3
     cfg = dict(BASE, shape=shape, rod_contact_point="closest", integrator="linear_implicit",
                step_control="fixed", dt_fixed=dt)
     s, eng = _advance(cfg, st, dt)
@@ -246,22 +242,40 @@ def test_a_linear_implicit_step_is_one_dense_backward_euler_linearisation(shape)
 
     def field(q):
         f = forces(state(q[:n], q[n:2 * n], q[2 * n:], g1), model, grid)
-        return np.concatenate([f["vx"], f["vy"], f["om"]])
+        return np.concatenate([f["vx"], f["vy"], f["om"]]), f["contacts"]
 
-    qn = _poses(st, n)
-    h = 1e-6
-    K = np.empty((3 * n, 3 * n))
-    for k in range(3 * n):
-        e = np.zeros(3 * n)
+    return st, s, eng, field
+
+
+def _central_jacobian(field, q, h=1e-6):
+    """dv/dq by central differences of ``field(q)[0]``."""
+    K = np.empty((q.size, q.size))
+    for k in range(q.size):
+        e = np.zeros(q.size)
         e[k] = h
-        K[:, k] = (field(qn + e) - field(qn - e)) / (2 * h)
+        K[:, k] = (field(q + e)[0] - field(q - e)[0]) / (2 * h)
+    return K
+
+
+@pytest.mark.parametrize("shape", ["rod", "ellipse"])
+def test_a_linear_implicit_step_is_one_dense_backward_euler_linearisation(shape):
+    """One step of dt = 1e-3 (about a hundred explicit limits) from a pressed cluster
+    equals ``q^n + (I - dt dv/dq)^{-1} dt v(q^n)``, with v the velocity field at the
+    end-of-step lengths through the public force API and dv/dq its central differences,
+    solved densely by numpy; its error estimate's velocity change is ``(I - dt
+    dv/dq)^{-1}`` of the plain one, against the same dense matrix."""
+    dt = 1e-3
+    st, s, eng, field = _one_linear_implicit_step(shape, dt)
+    n = st.n
+    qn = _poses(st, n)
+    K = _central_jacobian(field, qn)
     J = np.eye(3 * n) - dt * K
-    expected = qn + np.linalg.solve(J, dt * field(qn))
+    expected = qn + np.linalg.solve(J, dt * field(qn)[0])
     step = expected - qn
     assert np.abs(step).max() > 1e-3  # the cluster moved within the step
     assert np.abs(_poses(s, n) - expected).max() < 1e-2 * np.abs(step).max()
     # and differs from the explicit step it replaces
-    assert np.abs(dt * field(qn) - step).max() > 0.1 * np.abs(step).max()
+    assert np.abs(dt * field(qn)[0] - step).max() > 0.1 * np.abs(step).max()
     # the filter is solved to a residual of a tenth of the error bound, in the estimate's
     # units; its error is that times |J^-1| at most (more than 1 where a mode grows: this
     # rod cluster has one, J an eigenvalue below 0)
@@ -292,26 +306,11 @@ def test_a_failed_estimate_is_filtered_again_where_the_contacts_changed(dt):
     that state, solved densely."""
     from proliferate.engine.stepper import outline_speed
 
-    x, y, th, g = _cluster("rod", n=6, seed=11)
-    n = len(x)
-    st = _state(x, y, th, g)
-    cfg = dict(BASE, shape="rod", rod_contact_point="closest", integrator="linear_implicit",
-               step_control="fixed", dt_fixed=dt)
-    s, eng = _advance(cfg, st, dt)
-    _cfg, model, grid = model_for(cfg)
-    g1 = g + dt * st.gamma[:n]
-
-    def field(q):
-        f = forces(state(q[:n], q[n:2 * n], q[2 * n:], g1), model, grid)
-        return np.concatenate([f["vx"], f["vy"], f["om"]]), f["contacts"]
+    st, s, eng, field = _one_linear_implicit_step("rod", dt)
+    n = st.n
 
     def dense_J(q):
-        K = np.empty((3 * n, 3 * n))
-        for k in range(3 * n):
-            e = np.zeros(3 * n)
-            e[k] = 1e-6
-            K[:, k] = (field(q + e)[0] - field(q - e)[0]) / 2e-6
-        return np.eye(3 * n) - dt * K
+        return np.eye(3 * n) - dt * _central_jacobian(field, q)
 
     qn, q_end = _poses(st, n), _poses(s, n)
     changed = field(qn)[1] != field(q_end)[1]
