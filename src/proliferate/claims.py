@@ -75,7 +75,7 @@ class Result:
         if all(v == HOLDS for v in verdicts):
             return HOLDS, f"every effect beyond {SIGMAS:g} s (s: {', '.join(kinds)})"
         if any(not np.isfinite(e.noise) for e in self.effects):
-            return OPEN, "no noise estimate (one seed, or a noiseless fit): run more seeds"
+            return OPEN, "no noise estimate (one seed, and no spread over time for this quantity): run more seeds"
         weak = [e.label for e in self.effects if e.verdict == OPEN]
         return OPEN, f"within {SIGMAS:g} s: {'; '.join(weak)} (s: {', '.join(kinds)})"
 
