@@ -346,11 +346,10 @@ def _brute_force_mu_interval(r, c):
 
     def cost_at(phi):
         best = np.inf
-        for a0 in (1.0,):
-            for om0 in (0.05, 0.2, 0.8):
-                res = least_squares(lambda q: q[0] * np.exp(-q[1] * np.cos(phi) * r) * np.cos(q[1] * r * np.sin(phi)) - c,
-                                    [a0, om0], bounds=([-np.inf, 1e-12], [np.inf, np.inf]), loss="soft_l1", f_scale=f_scale)
-                best = min(best, res.cost)
+        for om0 in (0.05, 0.2, 0.8):
+            res = least_squares(lambda q: q[0] * np.exp(-q[1] * np.cos(phi) * r) * np.cos(q[1] * r * np.sin(phi)) - c,
+                                [1.0, om0], bounds=([-np.inf, 1e-12], [np.inf, np.inf]), loss="soft_l1", f_scale=f_scale)
+            best = min(best, res.cost)
         return best
 
     phis = np.linspace(0.0, 1.4, 281)

@@ -123,7 +123,7 @@ def fit_damped_oscillation(r, c, weights=None):
     # bound mu = 1 (phi = 0) the model depends on phi only at second order, so the
     # curvature there is zero or rounding (it gave 1.5e-4 on one machine, 5.6e-4 on
     # another for the same data) while the profile is a well-posed one-sided limit.
-    phi_lo, phi_hi = _profile_interval(resid, best.x, best.cost, 0.5 * s2, f_scale, (0.0, PHI_MAX))
+    phi_lo, phi_hi = _profile_interval(resid, best.x, best.cost, 0.5 * s2, f_scale)
     mu_low, mu_high = float(np.cos(phi_hi)), float(np.cos(phi_lo))
     mu_err = max(mu - mu_low, mu_high - mu)
     # A decay shorter than the bin spacing is seen in one bin only: its length is an
@@ -134,11 +134,12 @@ def fit_damped_oscillation(r, c, weights=None):
             "mu_at_bound": bool(phi_lo == 0.0), "cost": float(best.cost), "resolved": resolved}
 
 
-def _profile_interval(resid, p_best, cost_min, delta, f_scale, phi_range):
+def _profile_interval(resid, p_best, cost_min, delta, f_scale):
     """The phi interval where the profile cost (the cost minimised over a and omega at
     fixed phi) stays within ``delta`` of its minimum: one standard error (Delta chi^2 = 1
     with the noise variance estimated from the residuals).  An end that reaches the
-    parameter's range is returned as that end (phi = 0: the interval reaches mu = 1)."""
+    parameter's range [0, PHI_MAX] is returned as that end (phi = 0: the interval
+    reaches mu = 1)."""
     a, omega, phi = p_best
 
     def excess(p):
@@ -148,9 +149,8 @@ def _profile_interval(resid, p_best, cost_min, delta, f_scale, phi_range):
 
     if not delta > 0:
         return phi, phi
-    lo_end, hi_end = phi_range
     ends = []
-    for end in (lo_end, hi_end):
+    for end in (0.0, PHI_MAX):
         if end == phi or excess(end) <= 0:
             ends.append(end)  # still within one standard error at the range's end
         else:

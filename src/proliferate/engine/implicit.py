@@ -329,7 +329,7 @@ class LinearImplicitStepper(ImplicitStepper):
         at_end = np.zeros(N_COUNTERS, dtype=np.int64)
         v, _ = self._velocity(n, q, g1, w, at_end, count=True)
         if _contact_set_changed(at_start, at_end):
-            self._end_state = (n, q, g1, dt, w)  # for a second estimate (_estimate)
+            self._end_state = (q, g1, w)  # for a second estimate (_estimate)
         return q, v, bool(ok and np.all(np.isfinite(v)))
 
     @staticmethod
@@ -361,8 +361,8 @@ class LinearImplicitStepper(ImplicitStepper):
         damps that particle's change less)."""
         err = super()._estimate(dt, scale, dv, n)
         if err > self.step_error and self._end_state is not None and self.second_filter:
-            n_end, q, g1, dt_end, w = self._end_state
+            q, g1, w = self._end_state
             self._end_state = None
-            self._filter_system = (self._jacobian(n_end, q, g1, dt_end, w), self._filter_system[1])
+            self._filter_system = (self._jacobian(n, q, g1, dt, w), self._filter_system[1])
             err = super()._estimate(dt, scale, dv, n)
         return err
