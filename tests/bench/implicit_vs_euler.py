@@ -16,7 +16,11 @@ from proliferate.engine import Engine, initial_state
 
 def grown(shape, a_d, t=7.0, extra=None):
     cfg = dict(shape=shape, aspect=a_d, geometry="channel", seed=0, **(extra or {}))
-    eng = Engine(cfg)
+    # one thread, like the measurements after it: after this grow had run on two
+    # threads, a one-thread 16x window of the linearised step took 55.6 s on a loaded
+    # machine against 4.8 s from the same state grown in another process (session 15;
+    # alone the two agree).  The state is the same for any thread count.
+    eng = Engine(dict(cfg, threads=1))
     st = initial_state(eng.cfg)
     eng.advance(st, t)
     return cfg, st
