@@ -37,6 +37,36 @@ def test_same_seed_same_bytes_and_thread_count_does_not_matter(tmp_path):
     assert not filecmp.cmp(a, d, shallow=False)
 
 
+@pytest.mark.parametrize("threads", [1, 2])
+def test_the_engine_runs_on_the_configured_threads_and_restores_the_callers(monkeypatch, threads):
+    """``Engine`` honours the ``threads`` key itself (before session 15 only ``Run`` did,
+    so scripts driving ``Engine`` with threads = 1 ran on every core)."""
+    import numba
+
+    from proliferate.engine import Engine, initial_state
+    from proliferate.engine import engine as engine_module
+
+    seen = []
+    kernel = engine_module.D.advance
+
+    def recording(*args):
+        seen.append(numba.get_num_threads())
+        return kernel(*args)
+
+    monkeypatch.setattr(engine_module.D, "advance", recording)
+    cap = numba.config.NUMBA_NUM_THREADS
+    other = 1 if min(threads, cap) != 1 else cap  # the caller's count, different where the machine allows
+    numba.set_num_threads(other)
+    try:
+        eng = Engine(dict(SMALL, threads=threads))
+        st = initial_state(eng.cfg)
+        eng.advance(st, 0.05)
+        assert seen and set(seen) == {min(threads, cap)}
+        assert numba.get_num_threads() == other
+    finally:
+        numba.set_num_threads(cap)
+
+
 def test_killed_run_resumes_to_the_identical_file(tmp_path):
     ref = str(tmp_path / "ref.nc")
     out = str(tmp_path / "out.nc")

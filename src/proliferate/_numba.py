@@ -41,3 +41,30 @@ def jit(*args, calls_parallel=False, **kwargs):
     cacheable = CACHE and not kwargs.get("parallel", False) and not calls_parallel
     kwargs.setdefault("cache", cacheable)
     return numba.njit(*args, **kwargs)
+
+
+def thread_count(threads):
+    """The numba threads a ``threads`` config value asks for (0: every core numba
+    may use), capped at ``NUMBA_NUM_THREADS``."""
+    cap = numba.config.NUMBA_NUM_THREADS
+    return min(int(threads) or cap, cap)
+
+
+class numba_threads:
+    """``with numba_threads(k):`` runs the parallel kernels inside on ``k`` threads (a
+    ``threads`` config value) and restores the caller's count after.  The engine's
+    results are the same for any count; its speed is not, so the count a config asks
+    for is the one every engine call uses (before session 15, ``Engine`` ignored it and
+    ran on all cores)."""
+
+    def __init__(self, threads):
+        self.threads = thread_count(threads)
+
+    def __enter__(self):
+        self.previous = numba.get_num_threads()
+        numba.set_num_threads(self.threads)
+        return self
+
+    def __exit__(self, *exc):
+        numba.set_num_threads(self.previous)
+        return False

@@ -13,6 +13,7 @@ import time
 import numba
 import numpy as np
 
+from ._numba import thread_count
 from .config import validate
 from .engine import dynamics as D
 from .engine.model import C_CONTACTS, C_STEPS, N_COUNTERS, Particles, build
@@ -53,7 +54,7 @@ def dense_pack(shape, a_d, n, seed=0):
 
 def bench_engine(shape="rod", a_d=4.0, n=10_000, steps=50, threads=0, packing=0.92, seed=0, cfg=None):
     """Time ``steps`` steps of ``n`` packed particles; returns a dict of figures."""
-    threads = threads or numba.config.NUMBA_NUM_THREADS
+    threads = thread_count(threads)
     numba.set_num_threads(threads)
     x, y, th, g, box_w, box_h, phi = dense_pack(shape, a_d, n, seed)
     # squeeze towards the requested packing fraction (rows closer together)

@@ -24,6 +24,7 @@ import time
 import numba
 import numpy as np
 
+from ._numba import thread_count
 from .config import ConfigError, validate
 from .engine import dynamics as D
 from .engine.engine import Engine, SimulationError, initial_state
@@ -98,8 +99,8 @@ def _compile(aspect, overrides, threads):
 
 def run(aspect=4.0, sizes=(100, 1000, 10_000), variants=("",), threads=0, slice_time=0.05,
         wall_limit=np.inf, report=print):
-    threads = threads or numba.config.NUMBA_NUM_THREADS
-    numba.set_num_threads(min(threads, numba.config.NUMBA_NUM_THREADS))
+    threads = thread_count(threads)
+    numba.set_num_threads(threads)
     out = dict(aspect=aspect, sizes=list(sizes), threads=threads, slice=slice_time,
                cellmodeller_s_to_1e4=CELLMODELLER_S_TO_1E4, variants=[])
     for text in variants:

@@ -10,6 +10,7 @@ change.  ``initial_state(cfg)`` places the founders.
 
 import numpy as np
 
+from .._numba import numba_threads
 from ..config import validate
 from ..shapes import particle_length
 from ..shapes import shape as shape_of
@@ -133,15 +134,22 @@ class Engine:
 
     def virial(self, st):
         """Per-particle contact virial (sxx, syy, sxy) of the state's live particles."""
-        return D.snapshot_virial(st.n, self.model, self.grid, st.x, st.y, st.theta, st.g)
+        with numba_threads(self.cfg["threads"]):
+            return D.snapshot_virial(st.n, self.model, self.grid, st.x, st.y, st.theta, st.g)
 
     def largest_contact(self, st):
         """Largest contact measure (rods: overlap depth, ellipses: chord) of the state."""
-        return float(D.largest_contact(st.n, self.model, self.grid, st.x, st.y, st.theta, st.g))
+        with numba_threads(self.cfg["threads"]):
+            return float(D.largest_contact(st.n, self.model, self.grid, st.x, st.y, st.theta, st.g))
 
     def advance(self, st, t_target):
         """Advance ``st`` in place to ``t_target`` (growing its capacity as needed) or
-        until the engine stops; returns ``(status, i, j, value, particle_steps)``."""
+        until the engine stops, on the config's ``threads``; returns
+        ``(status, i, j, value, particle_steps)``."""
+        with numba_threads(self.cfg["threads"]):
+            return self._advance(st, t_target)
+
+    def _advance(self, st, t_target):
         work = 0.0
         while True:
             n_before, steps_before = st.n, self.counters[C_STEPS]

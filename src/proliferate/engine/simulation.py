@@ -28,6 +28,7 @@ import numba
 import numpy as np
 
 from .. import __version__
+from .._numba import thread_count
 from ..config import physics_json
 from ..io import PARTICLE_VARIABLES, write_trajectory
 from ..shapes import particle_length
@@ -201,8 +202,7 @@ class Run:
     # ---------------------------------------------------------------- running
     def run(self, restart=False):
         cfg = self.cfg
-        threads = cfg["threads"] or numba.config.NUMBA_NUM_THREADS
-        numba.set_num_threads(min(threads, numba.config.NUMBA_NUM_THREADS))
+        numba.set_num_threads(thread_count(cfg["threads"]))  # for the frames' work too
         if restart:
             shutil.rmtree(self.parts, ignore_errors=True)
             if os.path.exists(self.out):
