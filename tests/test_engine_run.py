@@ -127,6 +127,44 @@ def test_a_signal_checkpoints_at_the_next_frame_and_the_run_resumes_identically(
     assert filecmp.cmp(out, ref, shallow=False)
 
 
+def test_a_stopped_run_writes_its_checkpointed_frames_as_a_partial_trajectory(tmp_path, monkeypatch, capsys):
+    """``simulate --partial-to`` (``Run.write_partial``): the frames up to the checkpoint,
+    equal to an uninterrupted run's first frames, marked incomplete; the run itself is
+    untouched and still resumes to the identical file; another config is refused."""
+    from proliferate import cli
+    from proliferate.engine import RunInterrupted
+
+    progress = Run._progress
+
+    def progress_then_stop(self, st, k, *rest):
+        progress(self, st, k, *rest)
+        if k == 9:
+            os.kill(os.getpid(), signal.SIGTERM)
+
+    cfg = dict(SMALL, t_end=2.5, checkpoint_interval=1e9, progress_interval=0.0)
+    out, part, ref = (str(tmp_path / f"{k}.nc") for k in ("out", "part", "ref"))
+    assert Run(dict(cfg), out).write_partial(part) == 0 and not os.path.exists(part)  # nothing yet
+    monkeypatch.setattr(Run, "_progress", progress_then_stop)
+    with pytest.raises(RunInterrupted):
+        Run(dict(cfg), out).run()
+    monkeypatch.setattr(Run, "_progress", progress)
+    args = ["-q", "simulate", "--shape", "rod", "--aspect", "2", "--geometry", "disk", "--seed", "1", "--t-end", "2.5",
+            "--set", "disk_radius=7", "--out", out]
+    assert cli.main([*args, "--partial-to", part]) == 0
+    assert "10 frames" in capsys.readouterr().err
+    Run(dict(cfg), ref).run()
+    got, want = read_trajectory(part), read_trajectory(ref)
+    assert not got.complete and got.config == want.config and len(got) == 10
+    np.testing.assert_array_equal(got.time, want.time[:10])
+    for a, b in zip(got.frames, want.frames):
+        for name in ("id", "x", "y", "theta", "g", "sxx"):
+            np.testing.assert_array_equal(a[name], b[name])
+    with pytest.raises(SimulationError, match="different configuration"):
+        Run(dict(cfg, seed=2), out).write_partial(part)
+    Run(dict(cfg), out).run()  # resumes
+    assert filecmp.cmp(out, ref, shallow=False)
+
+
 def test_the_cli_exits_with_128_plus_the_signal_when_interrupted(tmp_path, monkeypatch, capsys):
     from proliferate import cli
     from proliferate.engine import RunInterrupted

@@ -19,6 +19,17 @@ def _simulate(args):
             cfg[key] = value
     cfg.update(parse_set(args.set))
     cfg = validate(cfg)
+    if args.partial_to:
+        from .engine.simulation import Run
+
+        frames = Run(cfg, args.out).write_partial(args.partial_to)
+        if not frames:
+            print(f"proliferate: {args.out} has no checkpointed frames yet ({args.out}.parts/checkpoint.npz)",
+                  file=sys.stderr)
+            return 1
+        print(f"proliferate: {frames} frames of {args.out} written to {args.partial_to} (complete = false)",
+              file=sys.stderr)
+        return 0
     try:
         simulate(cfg, args.out, restart=args.restart)
     except RunInterrupted as err:
@@ -97,6 +108,8 @@ def build_parser():
     s.add_argument("--config", help="YAML file of config keys")
     s.add_argument("--set", action="append", metavar="KEY=VALUE", help="override a config key (repeatable)")
     s.add_argument("--restart", action="store_true", help="discard checkpoints and an existing output")
+    s.add_argument("--partial-to", metavar="FILE.nc", help="do not run: write the frames the run of --out has "
+                   "checkpointed so far (it may be running) to FILE.nc, marked complete = false")
     s.set_defaults(func=_simulate)
 
     b = sub.add_parser("bench", help="particle-steps per second on a dense periodic box (prints JSON)")

@@ -170,12 +170,43 @@ class Run:
         return st, k
 
     def _assemble(self, complete, error=""):
-        frames = []
-        for seg in self._segments():
-            with np.load(seg) as z:
-                frames.append({key: z[key] for key in z.files})
+        frames = self._segment_frames(self._segments())
         if self._buffer:
             frames.append(_stack_frames(self._buffer))
+        self._write(self.out, frames, complete, error, self.counters)
+        shutil.rmtree(self.parts, ignore_errors=True)
+
+    @staticmethod
+    def _segment_frames(paths):
+        frames = []
+        for seg in paths:
+            with np.load(seg) as z:
+                frames.append({key: z[key] for key in z.files})
+        return frames
+
+    def write_partial(self, dest):
+        """Write the frames this run has checkpointed so far to ``dest`` as a trajectory
+        marked ``complete = "false"``, leaving the run's own files alone (it may be running
+        or stopped; segments written after its checkpoint are left out, since a resume
+        redoes them).  Returns the number of frames, 0 (and no file) if there are none."""
+        path = os.path.join(self.parts, "checkpoint.npz")
+        if not os.path.exists(path):
+            return 0
+        with np.load(path) as ck:
+            if str(ck["physics_hash"]) != self.physics_hash:  # the file would name a config it was not run with
+                raise SimulationError(f"the checkpoint in {self.parts} belongs to a run with a different configuration; "
+                                      "pass the run's own config and --set values")
+            n_seg = int(ck["n_segments"])
+            t = float(ck["t"])
+            counters = ck["counters"].copy()  # the event counts at the checkpoint
+        frames = self._segment_frames(self._segments()[:n_seg])
+        if not frames:
+            return 0
+        self._write(dest, frames, False, f"partial: the frames checkpointed by t = {t:g} of a run still to finish",
+                    counters)
+        return sum(len(f["time"]) for f in frames)
+
+    def _write(self, dest, frames, complete, error, counters):
         data = {key: np.concatenate([f[key] for f in frames]) for key in frames[0]}
         attrs = {
             "config": self.physics,
@@ -193,11 +224,10 @@ class Run:
             "contact_stiffness": float(self.engine.model.stiffness),  # after stiffness_scaling
         }
         for idx, name in enumerate(COUNTERS):
-            attrs[name] = np.int64(self.counters[idx])
+            attrs[name] = np.int64(counters[idx])
         particles = {name: data[name] for name in PARTICLE_VARIABLES}
         frame_vars = {"steps": (data["steps"], "cumulative number of time steps", "1")}
-        write_trajectory(self.out, data["time"], data["counts"], particles, frame_vars, attrs)
-        shutil.rmtree(self.parts, ignore_errors=True)
+        write_trajectory(dest, data["time"], data["counts"], particles, frame_vars, attrs)
 
     # ---------------------------------------------------------------- running
     def run(self, restart=False):
