@@ -42,10 +42,10 @@ def _disk_window(traj, end, span):
     return means, {k: np.nan for k in means}
 
 
-def scene_statistics(path, window_ends, span, band):
-    """Dataset over ``window_end`` for one run: mean (and, in the channel, time std)
-    of each quantity of its geometry."""
-    traj = read_trajectory(path, require_complete=True)  # once, for every window
+def scene_statistics(run, window_ends, span, band, require_complete=True):
+    """Dataset over ``window_end`` for one run (a path or a read trajectory): mean
+    (and, in the channel, time std) of each quantity of its geometry."""
+    traj = read_trajectory(run, require_complete=require_complete) if isinstance(run, str) else run  # once
     cfg = traj.config
     geometry = cfg["geometry"]
     names = QUANTITIES[geometry]
