@@ -66,17 +66,19 @@ def _naive_disk_flow_and_order(path, t_min, lag):
                for (x0, y0), (x1, y1) in pairs]
         drvr.append(grad)
         vdev.append(np.mean(dev))
-    return np.mean(drvr), np.mean(vdev), np.mean(xi)
+    return np.mean(drvr), np.mean(vdev), np.mean(xi), np.std(vdev), np.std(xi)
 
 
 def test_disk_statistics_match_the_formulas_written_out(runs, tmp_path):
     paths = []
     for shape in ("rod", "ellipse"):
         ds = disk_statistics(runs[(shape, "disk")], t_min=3.5)
-        drvr, vdev, xi = _naive_disk_flow_and_order(runs[(shape, "disk")], 3.5, 0.2)
+        drvr, vdev, xi, vdev_std, xi_std = _naive_disk_flow_and_order(runs[(shape, "disk")], 3.5, 0.2)
         assert float(ds.dr_vr) == pytest.approx(drvr, rel=1e-9)
         assert float(ds.v_dev) == pytest.approx(vdev, rel=1e-9)
         assert float(ds.xi_global) == pytest.approx(xi, rel=1e-9)
+        assert float(ds.v_dev_time_std) == pytest.approx(vdev_std, rel=1e-9) and vdev_std > 0
+        assert float(ds.xi_global_time_std) == pytest.approx(xi_std, rel=1e-9) and xi_std > 0
         assert float(ds.dr_vr) == pytest.approx(0.6836 / 2, rel=0.25)  # mean field once the disk is full
         width = float(ds.angle[1] - ds.angle[0])
         assert float(ds.pair_angle_density.sum()) * width == pytest.approx(1.0)

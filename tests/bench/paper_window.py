@@ -43,7 +43,7 @@ def load(path, tmp):
 
 def section(path, traj, span, band):
     t_last = float(traj.time[-1])
-    ends = np.arange(span, np.floor(t_last + 1e-9) + 1e-9, 1.0)
+    ends = np.arange(span, t_last + 1e-9, span)  # windows that do not overlap: none settles by sharing frames
     ds = window_table(traj, ends, span, band)
     start, why = steady_from(ds)
     names = [q for q in ("Q_yy", "stress_anisotropy", "v_dev", "xi_global") if q in ds]

@@ -10,7 +10,8 @@ window ends, so one run answers both "how large" and "how long". Quantities:
   correlation fit (NaN where the fit is not resolved).
 
 Channel quantities carry their standard deviation over the window's frames
-(``*_time_std``), the error bar the defaults are judged against.
+(``*_time_std``), the error bar the defaults are judged against; v_dev and xi_global
+theirs over frame pairs and frames (since session 15).
 """
 
 import numpy as np
@@ -39,7 +40,7 @@ def _disk_window(traj, end, span):
     resolved = bool(ds["corr_resolved"]) if "corr_resolved" in ds else True
     decay = 1.0 / float(ds["corr_omega"] * ds["corr_mu"]) if resolved else np.nan
     means = {"v_dev": float(ds["v_dev"]), "xi_global": float(ds["xi_global"]), "decay_length": decay}
-    return means, {k: np.nan for k in means}
+    return means, {"v_dev": float(ds["v_dev_time_std"]), "xi_global": float(ds["xi_global_time_std"]), "decay_length": np.nan}
 
 
 def scene_statistics(run, window_ends, span, band, require_complete=True):

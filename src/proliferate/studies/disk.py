@@ -62,6 +62,8 @@ def study(traj, t_min, lag=0.2, angle_bins=18, r_edges=None, every=5, t_max=np.i
             "dr_vr": ((), float(np.nanmean(flows[:, 0])), {**u, "long_name": "radial velocity gradient (mean field Lambda/2)"}),
             "v_dev": ((), float(np.nanmean(flows[:, 1])), {**u, "long_name": "mean deviation from the radial mean-field flow"}),
             "xi_global": ((), float(np.mean(xi)), {**u, "long_name": "time mean of the global scalar order"}),
+            "v_dev_time_std": ((), float(np.nanstd(flows[:, 1])), {**u, "long_name": "spread of v_dev over its frame pairs"}),
+            "xi_global_time_std": ((), float(np.std(xi)), {**u, "long_name": "spread of the global scalar order over frames"}),
             "pair_angle_density": ("angle", density, {"units": "1/degree", "long_name": "folded angle density of touching pairs"}),
             "corr": ("r", corr, {**u, "long_name": "orientation correlation <cos 2(phi_i - phi_j)>"}),
             "corr_pairs": ("r", counts, {**u, "long_name": "pairs per bin, pooled"}),
