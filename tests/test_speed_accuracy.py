@@ -189,3 +189,17 @@ def test_a_window_without_a_value_has_not_settled_and_a_reference_without_one_is
     assert settled(ds).values.tolist() == [False, True, True]
     ds = _windows([0.1, 0.5, np.nan], [0.01, 0.01, np.nan], [290, 300, 300])  # judged by the count alone
     assert settled(ds).values.tolist() == [True, True, True]
+
+
+def test_the_disk_is_judged_by_v_dev_and_the_global_order_not_by_its_fit():
+    from proliferate.speed_accuracy.window import settled
+
+    ends = np.array([8.0, 10.0, 12.0])
+    ds = xr.Dataset({"v_dev": ("window_end", [0.7, 0.71, 0.7]), "v_dev_time_std": ("window_end", [0.03] * 3),
+                     "xi_global": ("window_end", [0.50, 0.52, 0.51]), "xi_global_time_std": ("window_end", [0.02] * 3),
+                     "decay_length": ("window_end", [5.0, 9.0, 14.0]), "n_particles": ("window_end", [540.0] * 3)},
+                    coords={"window_end": ends})
+    ds.attrs.update(geometry="disk", span=2.0, complete=1)
+    assert settled(ds).values.tolist() == [True, True, True]
+    ds["xi_global"] = ("window_end", [0.30, 0.52, 0.51])
+    assert settled(ds).values.tolist() == [False, True, True]

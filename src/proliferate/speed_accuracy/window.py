@@ -2,9 +2,11 @@
 (issue 11: ``config/paper.yaml`` needs a window measured at its own scale, not carried
 over from the default one).
 
-The run's quantities (``scene.QUANTITIES``: the channel's Q_yy and stress anisotropy of
+The run's quantities (:data:`QUANTITIES`: the channel's Q_yy and stress anisotropy of
 the centre band, the disk's v_dev and global order) and its particle count are averaged
-over windows ``(end - span, end]``.  A window has *settled* when each quantity is within
+over windows ``(end - span, end]``.  The disk's correlation length is left out: a
+window's fit of it has no spread over frames to judge a change by, and a fixed relative
+tolerance on it called windows unsettled that agreed in everything else.  A window has *settled* when each quantity is within
 the tolerance of the last window's value: for a quantity with a spread over the
 window's frames, ``2 sqrt(s^2 + s_last^2)``; otherwise ``relative`` times the last value
 (the particle count always so).  The steady state starts at the start of the earliest
@@ -19,7 +21,10 @@ import dataclasses
 import numpy as np
 import xarray as xr
 
-from .scene import QUANTITIES, scene_statistics
+from .scene import scene_statistics
+
+# the quantities a window is judged by: those with a spread over the window's frames
+QUANTITIES = {"channel": ("Q_yy", "stress_anisotropy"), "disk": ("v_dev", "xi_global")}
 
 
 def window_table(traj, window_ends, span, band):
