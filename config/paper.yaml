@@ -18,7 +18,9 @@ simulation:
   # fills area A at t ~ ln(A/6)/Lambda (Lambda = 0.684): the default channel (600) at
   # 6.7, measured steady from 10 (scene-size study, docs/speed_accuracy.md), so 3.3 after
   # filling; here the channel (4000) fills at 9.5 and the disk (7854) at 10.5, hence
-  # statistics from 14 and 8 lifetimes of them.
+  # statistics from 14 and 8 lifetimes of them. To be measured at this scale with
+  # tests/bench/paper_window.py once the paper-scale runs end (docs/speed_accuracy.md,
+  # "Where a run becomes steady"; the same rule puts the default scale's start at 8-10).
   t_end: 22.0
   # central pressure ~11x (channel) and ~5.6x (disk) the default channel's: contacts
   # stiffened by the same factor keep the overlaps as small (proliferate.stiffness)
