@@ -120,6 +120,21 @@ def test_settled_and_newborn_contacts_are_held_to_their_own_bounds():
     assert "largest depth between settled particles 0.1200 W, with a partner just born 0.2100 W" in text
 
 
+def test_a_claim_using_a_run_not_steady_in_its_window_is_not_resolved():
+    ch = _channel(_q_sign)
+    drift = np.full((2, len(ASPECTS), 3), 0.3)
+    drift[1, ASPECTS.index(2.0), 1] = 1.4  # the rods at a_d 2, seed 1: the window's halves disagree
+    ch["Q_yy_drift"] = (("shape", "a_d", "seed"), drift)
+    rows, _ = C.evaluate({"channel": ch})
+    assert C.drifting_runs({"channel": ch}) == {("channel", "rod", 2.0): "Q_yy 1.40"}
+    r = _row(rows, "Q_yy_sign")
+    assert r["verdict"] == C.OPEN and "not steady in the statistics window: channel rod a_d=2 (Q_yy 1.40)" in r["reason"]
+    assert "Runs not steady: channel rod a_d=2 (Q_yy 1.40)." in C.report_markdown({"channel": ch})
+    ch["Q_yy_drift"] = (("shape", "a_d", "seed"), np.minimum(drift, 0.9))  # every half agrees: decided as before
+    assert _row(C.evaluate({"channel": ch})[0], "Q_yy_sign")["verdict"] == C.HOLDS
+    assert "Runs not steady: none." in C.report_markdown({"channel": ch})
+
+
 def test_report_has_one_row_per_claim_and_survives_missing_aggregates():
     text = C.report_markdown({"channel": _channel(_q_sign), "overlap": _overlap()})
     table = [line for line in text.splitlines() if line.startswith("| ") and not line.startswith("| figure")]

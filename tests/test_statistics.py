@@ -416,3 +416,35 @@ def test_disk_aggregate_fits_the_seed_pooled_correlation():
     assert float(agg["dr_vr_seed_std"].sel(shape="rod", a_d=2.0)) == pytest.approx(np.std([0.3, 0.4], ddof=1))
     one = aggregate_disk(rows[:1])
     assert np.isnan(float(one["dr_vr_seed_std"].sel(shape="rod", a_d=2.0)))  # one seed: no spread
+
+
+def test_window_drift_compares_the_halves_of_a_window_by_their_spreads():
+    from proliferate.studies.common import disagreement, window_drift
+
+    t = np.arange(10.0, 14.01, 0.1)
+    rng = np.random.default_rng(1)
+    steady = 0.5 + 0.02 * rng.standard_normal(len(t))
+    a, b = steady[t <= 12.0], steady[t > 12.0]  # written out: halves at the window's middle
+    expect = abs(a.mean() - b.mean()) / (2 * np.sqrt(a.std() ** 2 + b.std() ** 2))
+    assert window_drift(t, steady) == pytest.approx(expect, rel=1e-12) and window_drift(t, steady) < 1
+    ramp = steady + 0.2 * (t - 10.0)  # ordering through the window
+    assert window_drift(t, ramp) > 1
+    assert np.isnan(window_drift(t[:3], steady[:3]))  # too few samples in a half
+    assert disagreement(1.0, 0.0, 1.0, 0.0) == 0.0 and disagreement(1.0, 0.0, 2.0, 0.0) == np.inf
+
+
+def test_the_studies_record_how_much_their_window_drifts(runs):
+    from proliferate.io import read_trajectory
+    from proliferate.studies.common import window_drift
+
+    ch = channel_statistics(runs[("rod", "channel")], t_min=3.5, band=2.0)
+    assert float(ch["Q_yy_drift"]) == pytest.approx(window_drift(ch["time"].values, ch["Q_yy_t"].values), rel=1e-12)
+    aniso = ch["sigma_xx_t"].values / ch["sigma_yy_t"].values
+    assert float(ch["stress_anisotropy_drift"]) == pytest.approx(window_drift(ch["time"].values, aniso), rel=1e-12)
+    dk = disk_statistics(runs[("rod", "disk")], t_min=3.5)
+    traj = read_trajectory(runs[("rod", "disk")])
+    times = [t for t in traj.time if t >= 3.5 - 1e-9]
+    xi = [float(np.hypot(np.mean(np.cos(2 * f["theta"].astype(float))), np.mean(np.sin(2 * f["theta"].astype(float)))))
+          for t, f in zip(traj.time, traj.frames) if t >= 3.5 - 1e-9]
+    assert float(dk["xi_global_drift"]) == pytest.approx(window_drift(times, xi), rel=1e-6)
+    assert np.isfinite(float(dk["v_dev_drift"]))

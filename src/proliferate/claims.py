@@ -60,11 +60,15 @@ class Result:
     runs: set  # (geometry, shape, a_d) the claim used
     note: str = ""
 
-    def verdict_and_reason(self, flagged=()):
+    def verdict_and_reason(self, flagged=(), drifting=None):
         used_bad = sorted(r for r in self.runs if r in set(flagged))
         if used_bad:
             names = ", ".join(f"{g} {s} a_d={a:g}" for g, s, a in used_bad)
             return OPEN, f"uses runs outside the overlap criterion ({names})"
+        unsteady = sorted(r for r in self.runs if r in (drifting or {}))
+        if unsteady:
+            names = ", ".join(f"{g} {s} a_d={a:g} ({drifting[(g, s, a)]})" for g, s, a in unsteady)
+            return OPEN, f"uses runs not steady in the statistics window: {names}; run longer or start the window later"
         if not self.effects:
             return OPEN, self.note or "the grid has no a_d values this claim is about"
         verdicts = [e.verdict for e in self.effects]
@@ -575,6 +579,27 @@ def flagged_runs(overlap):
     return out
 
 
+def drifting_runs(agg):
+    """(geometry, shape, a_d) -> which quantities drift, for every run whose statistics
+    window is not steady at some seed: the first half of the window disagrees with the
+    second (``*_drift`` > 1, ``studies.common.window_drift``)."""
+    out = {}
+    for geometry in ("channel", "disk"):
+        ds = agg.get(geometry)
+        if ds is None:
+            continue
+        for name in sorted(v for v in ds.data_vars if v.endswith("_drift")):
+            worst = ds[name].max("seed", skipna=True)
+            for s in ds["shape"].values:
+                for a in ds["a_d"].values:
+                    value = float(worst.sel(shape=s, a_d=a))
+                    if value > 1.0:
+                        key = (geometry, str(s), float(a))
+                        text = f"{name[:-len('_drift')]} {value:.2f}"
+                        out[key] = f"{out[key]}, {text}" if key in out else text
+    return out
+
+
 def breaches(overlap, geometry, shape, a_d):
     """Which bound of the overlap criterion a run broke, at its worst seed, e.g.
     ``largest 0.145 W > 0.1 W``: a flagged run says why it was flagged."""
@@ -608,6 +633,7 @@ def _shapes_run(agg):
 def evaluate(agg):
     """Rows (claim, verdict, reason, effects) for every claim whose aggregates exist."""
     flagged = flagged_runs(agg["overlap"]) if "overlap" in agg else set()
+    drifting = drifting_runs(agg)
     have = _shapes_run(agg)
     rows = []
     for claim in CLAIMS:
@@ -619,7 +645,7 @@ def evaluate(agg):
         if missing:
             effects, runs, note = [], set(), f"no {' or '.join(missing)} runs in this grid"
         result = Result(claim, effects, {(g, s, float(a)) for g, s, a in runs}, note)
-        verdict, reason = result.verdict_and_reason(flagged)
+        verdict, reason = result.verdict_and_reason(flagged, drifting)
         rows.append({"claim": claim, "verdict": verdict, "reason": reason, "effects": effects})
     return rows, flagged
 
@@ -663,6 +689,13 @@ def report_markdown(agg, grid_note="", source="`snakemake` (rule `claims`, `prol
                                                       for g, s, a in sorted(flagged)) or "none") + ".")
     else:
         lines.append("No overlap aggregate: the contacts were not checked.")
+    drifting = drifting_runs(agg)
+    lines += ["", "## Is the statistics window steady?", "",
+              "Each run's window is split in two halves in time; a quantity whose halves differ by more than "
+              "2 sqrt(s1^2 + s2^2) (s: each half's spread over its frames) drifts, and a claim that uses such a run "
+              "is not resolved (`channel.*_drift`, `disk.*_drift`; docs/speed_accuracy.md, *Where a run becomes steady*).",
+              "Runs not steady: " + ("; ".join(f"{g} {s} a_d={a:g} ({drifting[(g, s, a)]})" for g, s, a in sorted(drifting))
+                                    or "none") + "."]
     lines += ["", "## Claims", "", "| figure | the paper | tested here | verdict | why | measured | from |", "|---|---|---|---|---|---|---|"]
     for r in rows:
         c = r["claim"]

@@ -21,6 +21,7 @@ import dataclasses
 import numpy as np
 import xarray as xr
 
+from ..studies.common import disagreement
 from .scene import scene_statistics
 
 # the quantities a window is judged by: those with a spread over the window's frames
@@ -56,10 +57,9 @@ def settled(ds, relative=0.05):
         v = ds[q].values
         s = ds[f"{q}_time_std"].values if f"{q}_time_std" in ds else None
         if s is not None and np.isfinite(s[-1]):
-            tol = 2.0 * np.sqrt(s ** 2 + s[-1] ** 2)
+            ok &= np.array([disagreement(v[k], s[k], v[-1], s[-1]) <= 1.0 for k in range(len(v))])
         else:
-            tol = relative * abs(v[-1])
-        ok &= np.abs(v - v[-1]) <= tol
+            ok &= np.abs(v - v[-1]) <= relative * abs(v[-1])
     return xr.DataArray(ok, coords={"window_end": ds["window_end"]}, dims="window_end")
 
 

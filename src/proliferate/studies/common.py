@@ -27,3 +27,25 @@ def run_identity(cfg, with_geometry=False, with_config=False):
     if with_config:
         out["source_config"] = json.dumps(cfg, sort_keys=True)
     return out
+
+
+def disagreement(m1, s1, m2, s2):
+    """How far two window means lie apart in units of what two equally steady windows
+    may differ by, ``2 sqrt(s1^2 + s2^2)`` (s: each window's spread over its frames):
+    above 1 they disagree.  The one criterion of ``window_drift`` and of
+    ``speed_accuracy.window``."""
+    tol = 2.0 * np.sqrt(s1 * s1 + s2 * s2)
+    d = abs(m1 - m2)
+    return d / tol if tol > 0 else (0.0 if d == 0 else np.inf)
+
+
+def window_drift(times, values):
+    """``disagreement`` between the first and the second half (in time) of a window's
+    samples: above 1 the statistics window is not steady (the run still changes in it).
+    NaN with fewer than two samples in a half."""
+    times, values = np.asarray(times, float), np.asarray(values, float)
+    mid = 0.5 * (times.min() + times.max()) if len(times) else 0.0
+    a, b = values[times <= mid], values[times > mid]
+    if len(a) < 2 or len(b) < 2:
+        return np.nan
+    return float(disagreement(a.mean(), a.std(), b.mean(), b.std()))

@@ -6,7 +6,7 @@ import xarray as xr
 
 from .. import analysis as A
 from ..domains import domain
-from .common import run_identity, steady_frames
+from .common import run_identity, steady_frames, window_drift
 
 
 def study(traj, t_min, lag=0.2, angle_bins=18, r_edges=None, every=5, t_max=np.inf):
@@ -28,13 +28,16 @@ def study(traj, t_min, lag=0.2, angle_bins=18, r_edges=None, every=5, t_max=np.i
         R = dom.sampling_radius(frames[-1][1])
         r_edges = np.arange(0.5, 0.6 * R + 1e-9, 0.5)
     xi = [A.scalar_order(f["theta"]) for _t, f in frames]
-    flows = []
+    flows, flow_times = [], []
     for k0, k1 in A.lagged_pairs(traj, lag, t_min):
         if traj.time[k1] > t_max + 1e-9:
             continue
         v = A.frame_velocities(traj.frames[k0], traj.frames[k1], lag)
         flows.append(A.radial_flow(v["x0"], v["y0"], v["x1"], v["y1"], lag))
+        flow_times.append(traj.time[k0])
     flows = np.array(flows) if flows else np.full((1, 2), np.nan)
+    drift = {"v_dev": window_drift(flow_times, flows[:len(flow_times), 1]),
+             "xi_global": window_drift([t for t, _ in frames], xi)}
     angles = []
     nb = len(r_edges) - 1
     sums = np.zeros(nb)
@@ -71,6 +74,9 @@ def study(traj, t_min, lag=0.2, angle_bins=18, r_edges=None, every=5, t_max=np.i
         coords={"angle": ("angle", 0.5 * (a_edges[1:] + a_edges[:-1]), {"units": "degree"}),
                 "r": ("r", r_mid, {**u, "long_name": "pair distance"})},
     )
+    for name, value in drift.items():
+        ds[f"{name}_drift"] = ((), value, {**u, "long_name": f"{name}: first half of the window against the second, in "
+                                           "units of 2 sqrt(s1^2 + s2^2); above 1 the window is not steady"})
     ds["corr_resolved"] = ((), float(fit["resolved"]), {**u, "long_name": "1 if the fitted decay length reaches the bin spacing, else 0 (a is then an extrapolation)"})
     for key in ("a", "omega", "mu"):
         ds[f"corr_{key}"] = ((), float(fit[key]), {**u, "long_name": f"damped-oscillation fit: {key}"})
