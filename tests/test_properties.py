@@ -9,7 +9,7 @@ about half the time.
 
 import numpy as np
 import pytest
-from hypothesis import HealthCheck, assume, given, settings
+from hypothesis import HealthCheck, assume, example, given, settings
 from hypothesis import strategies as st
 
 from proliferate.analysis import nematic_tensor, scalar_order
@@ -127,12 +127,26 @@ def test_translation_and_rotation_invariance(kind, pairs):
     check()
 
 
+_OBLATE = (0.7071067811865476, 1.4142135623730951, 0.3535533905932738)
+
+
 @SETTINGS
 @given(rod_pairs(), st.floats(0.3, 3.0))
+@example(((0.0, 0.0, 0.0, *_OBLATE), (0.25, 0.0, 2e-9, *_OBLATE)), 1.5)  # the found pair, just outside the band
 def test_rod_force_scales_as_hertz(pair, lam):
-    """Lengths times lam: F = (Y/2) sqrt(R_eff) h^1.5 grows as lam^2, torques as lam^3."""
+    """Lengths times lam: F = (Y/2) sqrt(R_eff) h^1.5 grows as lam^2, torques as lam^3.
+
+    Not within 1e-9 rad of sides parallel (other than exactly): there the closest-point
+    rule takes the midpoint of the stretch whose gap is within TIE_TOLERANCE (1e-13 of
+    the size) of its least, and that stretch is set by the gap's last three digits, so
+    its torque moves with rounding (found by hypothesis in session 15: a tilt of 1e-13
+    gave a torque 0.34 between the 0 of parallel and the 2.30 of a tilt of 1e-9, and
+    0.5% off its scaled value). The kink itself is
+    test_the_closest_point_potential_has_a_kink_at_parallel_sides."""
     p, q = pair
     assume(not _frames_meet("rod", p, q))
+    tilt = abs(np.sin(2.0 * (q[2] - p[2])))  # zero where some pair of sides is parallel
+    assume(tilt == 0.0 or tilt > 1e-9)
     f, t1, t2 = _forces("rod", p, q)
     scale = lambda r: (r[0] * lam, r[1] * lam, r[2], r[3] * lam, r[4] * lam, r[5] * lam)
     fl, l1, l2 = _forces("rod", scale(p), scale(q))
