@@ -53,6 +53,12 @@ class Effect:
         return OPEN
 
 
+def _run_label(run, why=""):
+    """``channel rod a_d=4`` of a (geometry, shape, a_d) run, with ``(why)`` if given."""
+    g, s, a = run
+    return f"{g} {s} a_d={a:g}" + (f" ({why})" if why else "")
+
+
 @dataclasses.dataclass
 class Result:
     claim: "Claim"
@@ -63,11 +69,11 @@ class Result:
     def verdict_and_reason(self, flagged=(), drifting=None):
         used_bad = sorted(r for r in self.runs if r in set(flagged))
         if used_bad:
-            names = ", ".join(f"{g} {s} a_d={a:g}" for g, s, a in used_bad)
+            names = ", ".join(_run_label(r) for r in used_bad)
             return OPEN, f"uses runs outside the overlap criterion ({names})"
         unsteady = sorted(r for r in self.runs if r in (drifting or {}))
         if unsteady:
-            names = ", ".join(f"{g} {s} a_d={a:g} ({drifting[(g, s, a)]})" for g, s, a in unsteady)
+            names = ", ".join(_run_label(r, drifting[r]) for r in unsteady)
             return OPEN, f"uses runs not steady in the statistics window: {names}; run longer or start the window later"
         if not self.effects:
             return OPEN, self.note or "the grid has no a_d values this claim is about"
@@ -694,7 +700,7 @@ def report_markdown(agg, grid_note="", source="`snakemake` (rule `claims`, `prol
               "Each run's window is split in two halves in time; a quantity whose halves differ by more than "
               "2 sqrt(s1^2 + s2^2) (s: each half's spread over its frames) drifts, and a claim that uses such a run "
               "is not resolved (`channel.*_drift`, `disk.*_drift`; docs/speed_accuracy.md, *Where a run becomes steady*).",
-              "Runs not steady: " + ("; ".join(f"{g} {s} a_d={a:g} ({drifting[(g, s, a)]})" for g, s, a in sorted(drifting))
+              "Runs not steady: " + ("; ".join(_run_label(r, drifting[r]) for r in sorted(drifting))
                                     or "none") + "."]
     lines += ["", "## Claims", "", "| figure | the paper | tested here | verdict | why | measured | from |", "|---|---|---|---|---|---|---|"]
     for r in rows:
