@@ -53,28 +53,28 @@ def test_effects_decide_by_twice_the_noise():
 
 
 def test_sign_claim_holds_fails_and_is_open_as_the_data_say():
-    rows, _ = C.evaluate({"channel": _channel(_q_sign)})
+    rows, _, _ = C.evaluate({"channel": _channel(_q_sign)})
     assert _row(rows, "Q_yy_sign")["verdict"] == C.HOLDS
     # the rods' Q_yy at a_d = 2 has the wrong sign, far beyond the seed spread
-    rows, _ = C.evaluate({"channel": _channel(lambda s, a: -0.5 if (s, a) == ("rod", 2.0) else _q_sign(s, a))})
+    rows, _, _ = C.evaluate({"channel": _channel(lambda s, a: -0.5 if (s, a) == ("rod", 2.0) else _q_sign(s, a))})
     r = _row(rows, "Q_yy_sign")
     assert r["verdict"] == C.FAILS and "rod a_d=2" in r["reason"]
     # a wrong sign within the seed spread: not resolved
-    rows, _ = C.evaluate({"channel": _channel(lambda s, a: -0.005 if (s, a) == ("rod", 2.0) else _q_sign(s, a), jitter=0.05)})
+    rows, _, _ = C.evaluate({"channel": _channel(lambda s, a: -0.005 if (s, a) == ("rod", 2.0) else _q_sign(s, a), jitter=0.05)})
     assert _row(rows, "Q_yy_sign")["verdict"] == C.OPEN
 
 
 def test_one_seed_uses_the_time_spread_and_says_so():
-    rows, _ = C.evaluate({"channel": _channel(_q_sign, seeds=(0,))})
+    rows, _, _ = C.evaluate({"channel": _channel(_q_sign, seeds=(0,))})
     r = _row(rows, "Q_yy_sign")
     assert r["verdict"] == C.HOLDS and "time std of one run" in r["reason"]
-    rows, _ = C.evaluate({"channel": _channel(_q_sign, seeds=(0,), time_std=0.5)})  # noisy runs
+    rows, _, _ = C.evaluate({"channel": _channel(_q_sign, seeds=(0,), time_std=0.5)})  # noisy runs
     assert _row(rows, "Q_yy_sign")["verdict"] == C.OPEN
 
 
 def test_a_claim_using_a_flagged_run_is_not_resolved():
     agg = {"channel": _channel(_q_sign), "overlap": _overlap(bad=[("channel", "rod", 4.0)])}
-    rows, flagged = C.evaluate(agg)
+    rows, flagged, _ = C.evaluate(agg)
     assert flagged == {("channel", "rod", 4.0)}
     r = _row(rows, "Q_yy_sign")
     assert r["verdict"] == C.OPEN and "outside the overlap criterion" in r["reason"]
@@ -125,7 +125,7 @@ def test_a_claim_using_a_run_not_steady_in_its_window_is_not_resolved():
     drift = np.full((2, len(ASPECTS), 3), 0.3)
     drift[1, ASPECTS.index(2.0), 1] = 1.4  # the rods at a_d 2, seed 1: the window's halves disagree
     ch["Q_yy_drift"] = (("shape", "a_d", "seed"), drift)
-    rows, _ = C.evaluate({"channel": ch})
+    rows, _, _ = C.evaluate({"channel": ch})
     assert C.drifting_runs({"channel": ch}) == {("channel", "rod", 2.0): "Q_yy 1.40"}
     r = _row(rows, "Q_yy_sign")
     assert r["verdict"] == C.OPEN and "not steady in the statistics window: channel rod a_d=2 (Q_yy 1.40)" in r["reason"]
@@ -158,11 +158,11 @@ def _disk_fit(mu, mu_low, at_bound, seeds=(0,)):
 def test_critical_damping_at_the_bound_is_decided_by_its_one_sided_limit():
     """mu = 1 at its bound: the one-sided profile limit decides, and the row says the fit
     sits at its bound instead of printing a symmetric error."""
-    rows, _ = C.evaluate({"disk": _disk_fit(1.0, 0.99, True)})
+    rows, _, _ = C.evaluate({"disk": _disk_fit(1.0, 0.99, True)})
     r = _row(rows, "ellipses_critical")
     assert r["verdict"] == C.HOLDS and all("at its bound, - 0.01" in e.label for e in r["effects"])
-    rows, _ = C.evaluate({"disk": _disk_fit(1.0, 0.94, True)})
+    rows, _, _ = C.evaluate({"disk": _disk_fit(1.0, 0.94, True)})
     assert _row(rows, "ellipses_critical")["verdict"] == C.OPEN  # 0.05 above 0.95, within 2 x 0.06
-    rows, _ = C.evaluate({"disk": _disk_fit(0.80, 0.78, False)})
+    rows, _, _ = C.evaluate({"disk": _disk_fit(0.80, 0.78, False)})
     r = _row(rows, "ellipses_critical")
     assert r["verdict"] == C.FAILS and "±" in r["effects"][0].label

@@ -144,26 +144,32 @@ class Run:
         )
         _atomic_savez(os.path.join(self.parts, "checkpoint.npz"), data)
 
-    def _resume(self):
+    def _load_checkpoint(self, remedy):
+        """The checkpoint's arrays, or None if there is none.  One that belongs to another
+        configuration (physics hash) is refused, with ``remedy`` saying what to do."""
         path = os.path.join(self.parts, "checkpoint.npz")
         if not os.path.exists(path):
             return None
         with np.load(path) as ck:
             if str(ck["physics_hash"]) != self.physics_hash:
                 raise SimulationError(
-                    f"the checkpoint in {self.parts} belongs to a run with a different configuration; "
-                    "remove that folder or pass --restart to start over"
-                )
-            n = len(ck["x"])
-            st = State(n, max(64, 4 * n))
-            for f in State.FIELDS:
-                getattr(st, f)[:n] = ck[f]
-            st.t = float(ck["t"])
-            st.next_id = int(ck["next_id"])
-            st.dt_next = float(ck["dt_next"]) if "dt_next" in ck.files else 0.0
-            self.counters[:] = ck["counters"]
-            k = int(ck["frame"])
-            n_seg = int(ck["n_segments"])
+                    f"the checkpoint in {self.parts} belongs to a run with a different configuration; {remedy}")
+            return {key: ck[key] for key in ck.files}
+
+    def _resume(self):
+        ck = self._load_checkpoint("remove that folder or pass --restart to start over")
+        if ck is None:
+            return None
+        n = len(ck["x"])
+        st = State(n, max(64, 4 * n))
+        for f in State.FIELDS:
+            getattr(st, f)[:n] = ck[f]
+        st.t = float(ck["t"])
+        st.next_id = int(ck["next_id"])
+        st.dt_next = float(ck["dt_next"]) if "dt_next" in ck else 0.0
+        self.counters[:] = ck["counters"]
+        k = int(ck["frame"])
+        n_seg = int(ck["n_segments"])
         for extra in self._segments()[n_seg:]:  # written after the checkpoint: redo them
             os.remove(extra)
         log.info("resuming %s from checkpoint at t = %.4g (frame %d, %d particles)", self.out, st.t, k, n)
@@ -189,16 +195,11 @@ class Run:
         marked ``complete = "false"``, leaving the run's own files alone (it may be running
         or stopped; segments written after its checkpoint are left out, since a resume
         redoes them).  Returns the number of frames, 0 (and no file) if there are none."""
-        path = os.path.join(self.parts, "checkpoint.npz")
-        if not os.path.exists(path):
+        # another run's checkpoint would make a file that names a config it was not run with
+        ck = self._load_checkpoint("pass the run's own config and --set values")
+        if ck is None:
             return 0
-        with np.load(path) as ck:
-            if str(ck["physics_hash"]) != self.physics_hash:  # the file would name a config it was not run with
-                raise SimulationError(f"the checkpoint in {self.parts} belongs to a run with a different configuration; "
-                                      "pass the run's own config and --set values")
-            n_seg = int(ck["n_segments"])
-            t = float(ck["t"])
-            counters = ck["counters"].copy()  # the event counts at the checkpoint
+        n_seg, t, counters = int(ck["n_segments"]), float(ck["t"]), ck["counters"]  # the event counts at the checkpoint
         frames = self._segment_frames(self._segments()[:n_seg])
         if not frames:
             return 0

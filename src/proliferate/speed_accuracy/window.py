@@ -6,10 +6,10 @@ The run's quantities (:data:`QUANTITIES`: the channel's Q_yy and stress anisotro
 the centre band, the disk's v_dev and global order) and its particle count are averaged
 over windows ``(end - span, end]``.  The disk's correlation length is left out: a
 window's fit of it has no spread over frames to judge a change by, and a fixed relative
-tolerance on it called windows unsettled that agreed in everything else.  A window has *settled* when each quantity is within
-the tolerance of the last window's value: for a quantity with a spread over the
-window's frames, ``2 sqrt(s^2 + s_last^2)``; otherwise ``relative`` times the last value
-(the particle count always so).  The steady state starts at the start of the earliest
+tolerance on it called windows unsettled that agreed in everything else.  A window has
+*settled* when each quantity is within the tolerance of the last window's value: for a
+quantity with a spread over the window's frames, ``2 sqrt(s^2 + s_last^2)``; otherwise
+``relative`` times the last value (the particle count always so).  The steady state starts at the start of the earliest
 window from which every window has settled.  The last window is the reference, so the
 answer is only as good as the run is long: :func:`steady_from` says so when even the
 window before the last has not settled (no plateau yet), and it never decides on an

@@ -6,7 +6,7 @@ import xarray as xr
 
 from .. import analysis as A
 from ..domains import domain
-from .common import run_identity, steady_frames, window_drift
+from .common import add_window_drifts, run_identity, steady_frames, window_drift
 
 
 def study(traj, t_min, band, profile_bins=12, lag=0.1):
@@ -54,9 +54,7 @@ def study(traj, t_min, band, profile_bins=12, lag=0.1):
     with np.errstate(invalid="ignore", divide="ignore"):  # an empty band early on: NaN, not a warning
         aniso = np.array(sx) / np.array(sy)
     drift = {"Q_yy": window_drift(times, q), "stress_anisotropy": window_drift(times, aniso)}
-    for name, value in drift.items():
-        ds[f"{name}_drift"] = ((), value, {"long_name": f"{name}: first half of the window against the second, in units "
-                                           "of 2 sqrt(s1^2 + s2^2); above 1 the window is not steady", "units": "1"})
+    add_window_drifts(ds, drift)
     ds["dvy_dy_mean"] = ((), float(np.mean(grads)) if grads else np.nan,
                          {"long_name": "mean d v_y / d y (mean field: Lambda, 0.6836 for rates on [3/4, 5/4])", "units": "1"})
     ds.attrs.update(**run_identity(cfg, with_config=True), steady_state_from=float(t_min), centre_band=float(band))

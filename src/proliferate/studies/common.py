@@ -49,3 +49,12 @@ def window_drift(times, values):
     if len(a) < 2 or len(b) < 2:
         return np.nan
     return float(disagreement(a.mean(), a.std(), b.mean(), b.std()))
+
+
+def add_window_drifts(ds, drift):
+    """Store each quantity's ``window_drift`` as the scalar ``NAME_drift`` (the claims
+    report marks a run whose window drifts, ``claims.drifting_runs``)."""
+    for name, value in drift.items():
+        long_name = (f"{name}: first half of the window against the second, in units of "
+                     "2 sqrt(s1^2 + s2^2); above 1 the window is not steady")
+        ds[f"{name}_drift"] = ((), value, {"long_name": long_name, "units": "1"})

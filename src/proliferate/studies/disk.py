@@ -6,7 +6,7 @@ import xarray as xr
 
 from .. import analysis as A
 from ..domains import domain
-from .common import run_identity, steady_frames, window_drift
+from .common import add_window_drifts, run_identity, steady_frames, window_drift
 
 
 def study(traj, t_min, lag=0.2, angle_bins=18, r_edges=None, every=5, t_max=np.inf):
@@ -74,9 +74,7 @@ def study(traj, t_min, lag=0.2, angle_bins=18, r_edges=None, every=5, t_max=np.i
         coords={"angle": ("angle", 0.5 * (a_edges[1:] + a_edges[:-1]), {"units": "degree"}),
                 "r": ("r", r_mid, {**u, "long_name": "pair distance"})},
     )
-    for name, value in drift.items():
-        ds[f"{name}_drift"] = ((), value, {**u, "long_name": f"{name}: first half of the window against the second, in "
-                                           "units of 2 sqrt(s1^2 + s2^2); above 1 the window is not steady"})
+    add_window_drifts(ds, drift)
     ds["corr_resolved"] = ((), float(fit["resolved"]), {**u, "long_name": "1 if the fitted decay length reaches the bin spacing, else 0 (a is then an extrapolation)"})
     for key in ("a", "omega", "mu"):
         ds[f"corr_{key}"] = ((), float(fit[key]), {**u, "long_name": f"damped-oscillation fit: {key}"})
