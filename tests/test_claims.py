@@ -166,3 +166,34 @@ def test_critical_damping_at_the_bound_is_decided_by_its_one_sided_limit():
     rows, _, _ = C.evaluate({"disk": _disk_fit(0.80, 0.78, False)})
     r = _row(rows, "ellipses_critical")
     assert r["verdict"] == C.FAILS and "±" in r["effects"][0].label
+
+
+def _disk_flow(v_dev, xi, time_std=None):
+    """A one-seed disk aggregate with v_dev and the global order at every (shape, a_d),
+    and, if given, their spread over the run's frames (``*_time_std``)."""
+    shapes = ["ellipse", "rod"]
+    grid = lambda f: np.array([[[f(s, a)] for a in ASPECTS] for s in shapes])  # noqa: E731
+    dims = ("shape", "a_d", "seed")
+    ds = xr.Dataset({"v_dev": (dims, grid(v_dev)), "xi_global": (dims, grid(xi))},
+                    coords={"shape": shapes, "a_d": ASPECTS, "seed": [0]})
+    if time_std is not None:
+        ds["v_dev_time_std"] = (dims, grid(lambda s, a: time_std))
+        ds["xi_global_time_std"] = (dims, grid(lambda s, a: time_std))
+    return ds
+
+
+def test_disk_claims_take_the_runs_spread_over_time_as_their_noise_with_one_seed():
+    """With one seed the disk's v_dev and global order are judged against their spread over
+    the run's frames, as the channel's Q_yy is; without that spread they stay open."""
+    v_dev = lambda s, a: 1.5 if s == "rod" else 1.0  # noqa: E731  rods above ellipses by 0.5
+    xi = lambda s, a: 0.6 if s == "ellipse" else 0.1  # noqa: E731  ellipses above rods by 0.5
+    for key in ("v_dev_steeper_for_rods", "global_order_ellipses"):
+        rows, _, _ = C.evaluate({"disk": _disk_flow(v_dev, xi)})
+        assert _row(rows, key)["verdict"] == C.OPEN and "no noise estimate" in _row(rows, key)["reason"]
+        rows, _, _ = C.evaluate({"disk": _disk_flow(v_dev, xi, time_std=0.1)})  # 0.5 against 2 x 0.14
+        r = _row(rows, key)
+        assert r["verdict"] == C.HOLDS and "time std of one run" in r["reason"]
+        rows, _, _ = C.evaluate({"disk": _disk_flow(v_dev, xi, time_std=0.3)})  # 0.5 against 2 x 0.42
+        assert _row(rows, key)["verdict"] == C.OPEN
+        flipped = {"disk": _disk_flow(lambda s, a: 2.5 - v_dev(s, a), lambda s, a: 0.7 - xi(s, a), time_std=0.1)}
+        assert _row(C.evaluate(flipped)[0], key)["verdict"] == C.FAILS

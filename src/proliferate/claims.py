@@ -6,7 +6,8 @@ Every claim turns into one or more *effects* that the claim says are positive (f
 
 - the standard error between seeds (``*_seed_std / sqrt(n_seeds)``) with two or more
   seeds;
-- with one seed, for channel time means only, the standard deviation over time of the
+- with one seed, for time means that have one (``NAME_time_std``: the channel's Q_yy and
+  stresses, the disk's v_dev and global order), the standard deviation over time of the
   run's instantaneous values: larger than the error of a time mean, so a claim that
   passes with it passes conservatively (the report says which noise was used);
 - for fit parameters, the fit's standard error;
@@ -108,15 +109,15 @@ def _n_seeds(da):
     return int(np.isfinite(da).sum("seed")) if "seed" in da.dims else 1
 
 
-def _value_and_noise(ds, name, shape, a_d, time_std=None):
+def _value_and_noise(ds, name, shape, a_d):
     """Seed mean of ``name`` at (shape, a_d) and its noise (see the module docstring)."""
     da = ds[name].sel(shape=shape, a_d=a_d)
     mean = float(da.mean("seed", skipna=True)) if "seed" in da.dims else float(da)
     n = _n_seeds(da)
     if n >= 2 and f"{name}_seed_std" in ds:
         return mean, float(ds[f"{name}_seed_std"].sel(shape=shape, a_d=a_d)) / math.sqrt(n), "seed standard error"
-    if time_std is not None:
-        return mean, float(time_std), "time std of one run"
+    if f"{name}_time_std" in ds:
+        return mean, float(ds[f"{name}_time_std"].sel(shape=shape, a_d=a_d).mean("seed")), "time std of one run"
     return mean, math.nan, "none"
 
 
@@ -124,20 +125,15 @@ def _excess(channel, shape, a_d):
     """abs(sigma_xx)/abs(sigma_yy) - 1 at the centre, with its noise."""
     r, s, kind = _value_and_noise(channel, "stress_anisotropy", shape, a_d)
     if not np.isfinite(s):
-        sxx, sx, _ = _value_and_noise(channel, "sigma_xx", shape, a_d, _time_std(channel, "sigma_xx", shape, a_d))
-        syy, sy, _ = _value_and_noise(channel, "sigma_yy", shape, a_d, _time_std(channel, "sigma_yy", shape, a_d))
+        sxx, sx, _ = _value_and_noise(channel, "sigma_xx", shape, a_d)
+        syy, sy, _ = _value_and_noise(channel, "sigma_yy", shape, a_d)
         s = abs(r) * math.hypot(sx / sxx, sy / syy)
         kind = "time std of one run"
     return r - 1.0, s, kind
 
 
-def _time_std(ds, name, shape, a_d):
-    key = f"{name}_time_std"
-    return float(ds[key].sel(shape=shape, a_d=a_d).mean("seed")) if key in ds else None
-
-
 def _q(channel, shape, a_d):
-    return _value_and_noise(channel, "Q_yy", shape, a_d, _time_std(channel, "Q_yy", shape, a_d))
+    return _value_and_noise(channel, "Q_yy", shape, a_d)
 
 
 def _aspects(ds, shape, name):
