@@ -1,4 +1,5 @@
-# Default reproduction: laptop scale (2 cores, about an hour: docs/default_run_cost.md). See README.md.
+# Default reproduction: laptop scale (2 cores: 62 to 82 minutes on this project's machines,
+# docs/default_run_cost.md). See README.md.
 grid:
   shape: [rod, ellipse]
   aspect: [0.5, 1.0, 2.0, 4.0]

@@ -4,7 +4,7 @@ workflow's own study and aggregate functions, the other aggregates as its workfl
 them (use it only where their code has not changed since).
 
 Run: python tests/bench/claims_on_runs.py REPRO_CLONE WORKDIR > claims.md
-(session 15: REPRO_CLONE = session 14's fresh-clone reproduction; docs/claims_default_run.md)
+(session 16: REPRO_CLONE = session 16's fresh-clone reproduction of b87fe7e; docs/claims_default_run.md)
 """
 import glob
 import os
