@@ -8,8 +8,11 @@ Every claim turns into one or more *effects* that the claim says are positive (f
   seeds;
 - with one seed, for time means that have one (``NAME_time_std``: the channel's Q_yy and
   stresses, the disk's v_dev and global order), the standard deviation over time of the
-  run's instantaneous values: larger than the error of a time mean, so a claim that
-  passes with it passes conservatively (the report says which noise was used);
+  run's instantaneous values: larger than the error of a time mean when the quantity
+  decorrelates within the window, so a claim that passes with it passes conservatively
+  (the report says which noise was used).  Not so for a quantity that fluctuates more
+  slowly: the rod disk's global order at a_d 1 spreads 1.6-2.2x more between windows than
+  within one (docs/rod_disk_ad1_long.md); the drift check (next) catches such a run;
 - for fit parameters, the fit's standard error;
 - otherwise none.
 
@@ -76,7 +79,9 @@ class Result:
         unsteady = sorted(r for r in self.runs if r in (drifting or {}))
         if unsteady:
             names = ", ".join(_run_label(r, drifting[r]) for r in unsteady)
-            return OPEN, f"uses runs not steady in the statistics window: {names}; run longer or start the window later"
+            return OPEN, (f"uses runs not steady in the statistics window: {names}; a drift, or a fluctuation "
+                          "slower than the window (then its time spread understates the error): run longer, "
+                          "or more seeds")
         if not self.effects:
             return OPEN, self.note or "the grid has no a_d values this claim is about"
         verdicts = [e.verdict for e in self.effects]
