@@ -7,11 +7,12 @@ drift check and the claims' one-seed noise use is a fair error bar for a window 
 ratio well above 1: the quantity fluctuates on times longer than a window, so that spread
 understates the error, and a window whose halves disagree need not be drifting.
 
-Run: python tests/bench/window_fluctuations.py OUT.md T0 RUN.nc [RUN.nc ...] [--span 2] [--default 10,14]
-     (--default: also print each run's mean over that window, the default grid's)
-(session 16: the rod disk at a_d 1, seeds 0-2, run to t = 30 with
- `proliferate simulate --shape rod --aspect 1 --geometry disk --seed S --t-end 30 --threads 1`;
- docs/rod_disk_ad1_long.md; the windows themselves: tests/bench/paper_window.py, docs/rod_disk_ad1_long_window.md)
+Run: python tests/bench/window_fluctuations.py OUT.md T0 RUN.nc [RUN.nc ...] [--span 2] [--default 10,14] [--band 3]
+     (--default: also print each run's mean over that window, the default grid's;
+     --band: the channel's centre band half width, config/config.yaml's 3)
+(session 16: the rod disk at a_d 1, seeds 0-2, and the rod channel at a_d 1, seeds 0-1, run to t = 30 with
+ `proliferate simulate --shape rod --aspect 1 --geometry disk|channel --seed S --t-end 30 --threads 1`;
+ docs/rod_ad1_long.md; the windows themselves: tests/bench/paper_window.py, docs/rod_disk_ad1_long_window.md)
 """
 
 import os
@@ -23,12 +24,12 @@ from proliferate.io import read_trajectory
 from proliferate.speed_accuracy.window import QUANTITIES, window_table
 
 
-def summary(path, t0, span, default):
+def summary(path, t0, span, default, band):
     traj = read_trajectory(path)
     geometry = traj.scene["geometry"]
     t_last = float(traj.time[-1])
     ends = np.arange(t0 + span, t_last + 1e-9, span)
-    ds = window_table(traj, list(ends), span, band=3.0)
+    ds = window_table(traj, list(ends), span, band=band)
     rows = []
     for q in QUANTITIES[geometry]:
         means, within = ds[q].values, ds[f"{q}_time_std"].values
@@ -36,14 +37,14 @@ def summary(path, t0, span, default):
         row = {"quantity": q, "windows": len(means), "mean": float(np.mean(means)), "between": between,
                "within": float(np.mean(within)), "range": (float(means.min()), float(means.max()))}
         if default:
-            d = window_table(traj, [default[1]], default[1] - default[0], band=3.0)
+            d = window_table(traj, [default[1]], default[1] - default[0], band=band)
             row["default"] = (float(d[q].values[0]), float(d[f"{q}_time_std"].values[0]))
         rows.append(row)
     return os.path.basename(path), t_last, rows
 
 
 def main(argv):
-    opts = {"--span": "2", "--default": ""}
+    opts = {"--span": "2", "--default": "", "--band": "3"}
     for key in list(opts):
         if key in argv:
             k = argv.index(key)
@@ -62,7 +63,7 @@ def main(argv):
              + (f" window {default[0]:g}-{default[1]:g} |" if default else ""),
              "|---|---|---|---|---|---|---|---|---|" + ("---|" if default else "")]
     for path in paths:
-        name, t_last, rows = summary(path, t0, span, default)
+        name, t_last, rows = summary(path, t0, span, default, float(opts["--band"]))
         for r in rows:
             cells = [name, f"{t_last:g}", r["quantity"], str(r["windows"]), f"{r['mean']:.3f}",
                      f"{r['range'][0]:.3f} to {r['range'][1]:.3f}", f"{r['between']:.3f}", f"{r['within']:.3f}",
