@@ -12,7 +12,8 @@ Every claim turns into one or more *effects* that the claim says are positive (f
   decorrelates within the window, so a claim that passes with it passes conservatively
   (the report says which noise was used).  Not so for a quantity that fluctuates more
   slowly: the rod disk's global order at a_d 1 spreads 1.6-2.2x more between windows than
-  within one (docs/rod_ad1_long.md); the drift check (next) catches such a run;
+  within one (docs/rod_ad1_long.md), and the drift check (next) catches such a run only
+  when its window's two halves happen to differ;
 - for fit parameters, the fit's standard error;
 - otherwise none.
 
