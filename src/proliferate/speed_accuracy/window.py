@@ -9,11 +9,11 @@ window's fit of it has no spread over frames to judge a change by, and a fixed r
 tolerance on it called windows unsettled that agreed in everything else.  A window has
 *settled* when each quantity is within the tolerance of the last window's value: for a
 quantity with a spread over the window's frames, ``2 sqrt(s^2 + s_last^2)``; otherwise
-``relative`` times the last value (the particle count always so).  The steady state starts at the start of the earliest
-window from which every window has settled.  The last window is the reference, so the
-answer is only as good as the run is long: :func:`steady_from` says so when even the
-window before the last has not settled (no plateau yet), and it never decides on an
-incomplete run.
+``relative`` times the last value (the particle count always so).  The steady state
+starts at the start of the earliest window from which every window has settled.  The
+last window is the reference, so the answer is only as good as the run is long:
+:func:`steady_from` says so when even the window before the last has not settled (no
+plateau yet), and it never decides on an incomplete run.
 """
 
 import dataclasses
