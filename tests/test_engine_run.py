@@ -37,6 +37,22 @@ def test_same_seed_same_bytes_and_thread_count_does_not_matter(tmp_path):
     assert not filecmp.cmp(a, d, shallow=False)
 
 
+def test_a_shorter_t_end_makes_the_first_frames_of_the_longer_run(tmp_path):
+    """``t_end`` only says where to stop: the long-run studies (``--t-end 30``) and
+    tests/bench/window_choice.py (runs cut at an earlier t_end) rely on a run's frames
+    not depending on it."""
+    short, long_ = (str(tmp_path / f"{k}.nc") for k in ("short", "long"))
+    Run(dict(SMALL, t_end=1.5, threads=1), short).run()
+    Run(dict(SMALL, t_end=3.0, threads=1), long_).run()
+    a, b = read_trajectory(short), read_trajectory(long_)
+    assert len(a) == 16 and len(b) == 31
+    np.testing.assert_array_equal(a.time, b.time[:16])
+    np.testing.assert_array_equal(a.frame_variables["steps"], b.frame_variables["steps"][:16])
+    for fa, fb in zip(a.frames, b.frames):
+        for name in ("id", "x", "y", "theta", "g", "growth_rate", "sxx", "syy", "sxy"):
+            np.testing.assert_array_equal(fa[name], fb[name])
+
+
 @pytest.mark.parametrize("threads", [1, 2])
 def test_the_engine_runs_on_the_configured_threads_and_restores_the_callers(monkeypatch, threads):
     """``Engine`` honours the ``threads`` key itself (before session 15 only ``Run`` did,

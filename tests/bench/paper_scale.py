@@ -13,6 +13,7 @@ its exit status and the last progress line (simulated time, particles).  Run it 
 clone pinned at one commit, so that every segment runs the same code.
 """
 
+import argparse
 import json
 import os
 import re
@@ -91,15 +92,22 @@ def report(outdir):
     print("\n".join(lines))
 
 
-if __name__ == "__main__":
-    args = sys.argv[1:]
-    opts = {"--scene": "channel", "--budget": "3600", "--threads": "1"}
-    for key in list(opts):
-        if key in args:
-            k = args.index(key)
-            opts[key] = args[k + 1]
-            del args[k:k + 2]
-    if args[0] == "run":
-        run_segment(args[1], opts["--scene"], float(opts["--budget"]), int(opts["--threads"]))
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    sub = ap.add_subparsers(dest="command", required=True)
+    run = sub.add_parser("run", help="run one segment of a scene in DIR")
+    run.add_argument("dir")
+    run.add_argument("--scene", choices=SCENES, default="channel")
+    run.add_argument("--budget", type=float, default=3600.0, help="wall seconds of the segment")
+    run.add_argument("--threads", type=int, default=1)
+    rep = sub.add_parser("report", help="markdown of the segments so far")
+    rep.add_argument("dir")
+    args = ap.parse_args()
+    if args.command == "run":
+        run_segment(args.dir, args.scene, args.budget, args.threads)
     else:
-        report(args[1])
+        report(args.dir)
+
+
+if __name__ == "__main__":
+    main()
