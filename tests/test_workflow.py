@@ -17,19 +17,38 @@ def _dry(workdir, *extra):
     return r
 
 
-@pytest.fixture(scope="module")
-def workdir(tmp_path_factory):
-    """A copy of the workflow (not the results) to dry-run in."""
-    d = tmp_path_factory.mktemp("wf")
+def _copy_workflow(d):
     for item in ("Snakefile", "workflow", "config", "profiles", "src"):
         src = os.path.join(ROOT, item)
         (shutil.copytree if os.path.isdir(src) else shutil.copy)(src, os.path.join(d, item))
     return str(d)
 
 
+@pytest.fixture(scope="module")
+def workdir(tmp_path_factory):
+    """A copy of the workflow (not the results) to dry-run in."""
+    return _copy_workflow(tmp_path_factory.mktemp("wf"))
+
+
 def _jobs(output):
     return {line.split()[0]: int(line.split()[1]) for line in output.splitlines()
             if len(line.split()) == 2 and line.split()[1].isdigit() and line.split()[0] not in ("total", "job")}
+
+
+def test_the_runs_whose_scene_cost_most_before_start_first(tmp_path):
+    """Rule simulate's priority: a scene's CPU seconds from an earlier run's benchmark
+    file (any seed), so that adding seeds starts the dearest runs first; 0 elsewhere."""
+    wd = _copy_workflow(tmp_path)
+    os.makedirs(os.path.join(wd, "benchmarks", "simulate"))
+    with open(os.path.join(wd, "benchmarks", "simulate", "ellipse_disk_ad0.5_seed0.tsv"), "w") as fh:
+        fh.write("s\th:m:s\tmax_rss\tcpu_time\n1307.99\t0:21:47\t400.1\t1203.7\n")
+    r = _dry(wd, "--configfile", "config/seeds3.yaml")
+    assert r.returncode == 0, r.stderr
+    jobs = r.stdout.split("\n\n")
+    dear = [j for j in jobs if "rule simulate:" in j and "ellipse_disk_ad0.5_seed" in j]
+    other = [j for j in jobs if "rule simulate:" in j and "ellipse_disk_ad0.5_seed" not in j]
+    assert len(dear) == 3 and all("priority: 1203.7" in j for j in dear)
+    assert len(other) == 45 and not any("priority:" in j for j in other)
 
 
 def test_dry_run_of_the_default_config_plans_every_run(workdir):

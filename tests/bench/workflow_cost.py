@@ -15,20 +15,13 @@ Run: python tests/bench/workflow_cost.py BENCHMARKS_DIR [label] > docs/default_r
 
 import argparse
 import collections
-import csv
 import glob
 import os
 import re
 import sys
 
 import numpy as np
-
-
-def benchmark_seconds(path):
-    """(wall, CPU) seconds of one snakemake benchmark file (CPU NaN where not recorded)."""
-    with open(path) as fh:
-        rec = next(csv.DictReader(fh, delimiter="\t"))
-    return float(rec["s"]), float(rec.get("cpu_time") or "nan")
+from proliferate.run_cost import benchmark_seconds  # onset_check.py and overlap_table.py import it from here
 
 
 def main(root, label=""):

@@ -4,6 +4,7 @@ import sys
 
 from snakemake.utils import validate as validate_schema
 
+from proliferate.run_cost import previous_cost
 from proliferate.config import PARAMETERS, RUNTIME_KEYS, ConfigError, keys_of_other_kinds, validate as validate_simulation
 from proliferate.speed_accuracy import settings as speed_accuracy_settings
 
@@ -183,6 +184,14 @@ def simulation_params(**overrides):
     cfg = dict(SIMULATION, **overrides)
     other = keys_of_other_kinds(cfg["shape"], cfg["geometry"])
     return {k: cfg[k] for k in sorted(cfg) if k not in RUNTIME_KEYS and k not in other}
+
+
+def simulation_priority(wildcards):
+    """Start the dearest simulations first, so that the cores do not wait on one long run
+    at the end: a run's priority is what its scene (any seed) cost before in this working
+    directory (snakemake runs higher priorities first); 0 where it never ran, as in a
+    fresh clone, which then keeps snakemake's own order."""
+    return previous_cost(os.path.join("benchmarks", "simulate"), wildcards.shape, wildcards.geometry, wildcards.aspect)
 
 
 def run_config(wildcards):

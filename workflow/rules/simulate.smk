@@ -24,6 +24,7 @@ rule simulate:
     params:
         cfg=run_config,
     threads: 1
+    priority: simulation_priority
     log:
         "logs/simulate/{shape}_{geometry}_ad{aspect}_seed{seed}.log",
     conda:

@@ -1,0 +1,38 @@
+"""proliferate.run_cost: earlier runs' costs from snakemake's benchmark files."""
+
+import math
+
+from proliferate.run_cost import benchmark_seconds, previous_cost
+
+HEADER = "s\th:m:s\tmax_rss\tmax_vms\tmax_uss\tmax_pss\tio_in\tio_out\tmean_load\tcpu_time\n"
+
+
+def _bench(path, wall, cpu):
+    path.write_text(HEADER + f"{wall}\t0:00:00\t1\t1\t1\t1\t0\t0\t90\t{cpu}\n")
+
+
+def test_a_benchmark_file_gives_its_wall_and_cpu_seconds(tmp_path):
+    _bench(tmp_path / "a.tsv", 80.3, 73.46)
+    assert benchmark_seconds(tmp_path / "a.tsv") == (80.3, 73.46)
+    _bench(tmp_path / "b.tsv", 12.0, "")
+    wall, cpu = benchmark_seconds(tmp_path / "b.tsv")
+    assert wall == 12.0 and math.isnan(cpu)
+
+
+def test_the_previous_cost_of_a_scene_is_its_dearest_seed_and_no_other_scene(tmp_path):
+    _bench(tmp_path / "rod_disk_ad1_seed0.tsv", 200.0, 150.0)
+    _bench(tmp_path / "rod_disk_ad1_seed3.tsv", 260.0, 240.0)
+    _bench(tmp_path / "rod_disk_ad1.5_seed0.tsv", 900.0, 800.0)  # another a_d, not a seed of ad1
+    _bench(tmp_path / "rod_channel_ad1_seed0.tsv", 900.0, 800.0)
+    _bench(tmp_path / "ellipse_disk_ad1_seed0.tsv", 900.0, 800.0)
+    assert previous_cost(str(tmp_path), "rod", "disk", "1") == 240.0
+    assert previous_cost(str(tmp_path), "rod", "disk", "1.5") == 800.0
+    assert previous_cost(str(tmp_path), "rod", "disk", "4") == 0.0
+    assert previous_cost(str(tmp_path / "missing"), "rod", "disk", "1") == 0.0
+
+
+def test_a_file_without_cpu_time_counts_its_wall_time_and_a_broken_one_nothing(tmp_path):
+    _bench(tmp_path / "rod_disk_ad2_seed0.tsv", 95.0, "")
+    (tmp_path / "rod_disk_ad2_seed1.tsv").write_text(HEADER)  # header only: being written
+    (tmp_path / "rod_disk_ad2_seed2.tsv").write_text("not a benchmark\n")
+    assert previous_cost(str(tmp_path), "rod", "disk", "2") == 95.0
