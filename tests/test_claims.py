@@ -123,16 +123,36 @@ def test_settled_and_newborn_contacts_are_held_to_their_own_bounds():
 def test_a_claim_using_a_run_not_steady_in_its_window_is_not_resolved():
     ch = _channel(_q_sign)
     drift = np.full((2, len(ASPECTS), 3), 0.3)
-    drift[1, ASPECTS.index(2.0), 1] = 1.4  # the rods at a_d 2, seed 1: the window's halves disagree
+    drift[1, ASPECTS.index(2.0), :] = [1.3, 1.5, 1.4]  # the rods at a_d 2: every seed's second half higher
     ch["Q_yy_drift"] = (("shape", "a_d", "seed"), drift)
     rows, _, _ = C.evaluate({"channel": ch})
-    assert C.drifting_runs({"channel": ch}) == {("channel", "rod", 2.0): "Q_yy 1.40"}
+    label = "Q_yy +1.40 ± 0.06, mean of 3 seeds"
+    assert C.drifting_runs({"channel": ch}) == {("channel", "rod", 2.0): label}
     r = _row(rows, "Q_yy_sign")
-    assert r["verdict"] == C.OPEN and "not steady in the statistics window: channel rod a_d=2 (Q_yy 1.40)" in r["reason"]
-    assert "Runs not steady: channel rod a_d=2 (Q_yy 1.40)." in C.report_markdown({"channel": ch})
+    assert r["verdict"] == C.OPEN and f"not steady in the statistics window: channel rod a_d=2 ({label})" in r["reason"]
+    assert f"Runs not steady: channel rod a_d=2 ({label})." in C.report_markdown({"channel": ch})
     ch["Q_yy_drift"] = (("shape", "a_d", "seed"), np.minimum(drift, 0.9))  # every half agrees: decided as before
     assert _row(C.evaluate({"channel": ch})[0], "Q_yy_sign")["verdict"] == C.HOLDS
     assert "Runs not steady: none." in C.report_markdown({"channel": ch})
+
+
+def test_with_several_seeds_only_a_drift_they_share_marks_a_run():
+    """A fluctuation slower than the window moves each seed's halves its own way and is
+    inside the error between seeds; a trend moves them all the same way."""
+    ch = _channel(_q_sign)
+    drift = np.full((2, len(ASPECTS), 3), 0.3)
+    rods2 = (1, ASPECTS.index(2.0))
+    for seeds, marked in (([1.4, 0.3, 0.3], False),  # one seed's excursion: mean 0.67
+                          ([1.6, -1.5, 1.4], False),  # large, but of both signs: mean 0.5
+                          ([3.0, -0.6, 2.4], False),  # mean 1.6, but within twice its error (1.11)
+                          ([-1.2, -1.6, -1.3], True)):  # losing order in every seed
+        drift[rods2] = seeds
+        ch["Q_yy_drift"] = (("shape", "a_d", "seed"), drift.copy())
+        assert (("channel", "rod", 2.0) in C.drifting_runs({"channel": ch})) == marked, seeds
+    one = ch.isel(seed=[0]).copy()
+    one["Q_yy_drift"] = (("shape", "a_d", "seed"), np.full((2, len(ASPECTS), 1), 0.3))
+    one["Q_yy_drift"][rods2 + (0,)] = -1.4  # one seed: its halves disagree, whichever way
+    assert C.drifting_runs({"channel": one}) == {("channel", "rod", 2.0): "Q_yy -1.40"}
 
 
 def test_report_has_one_row_per_claim_and_survives_missing_aggregates():

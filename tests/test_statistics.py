@@ -425,10 +425,11 @@ def test_window_drift_compares_the_halves_of_a_window_by_their_spreads():
     rng = np.random.default_rng(1)
     steady = 0.5 + 0.02 * rng.standard_normal(len(t))
     a, b = steady[t <= 12.0], steady[t > 12.0]  # written out: halves at the window's middle
-    expect = abs(a.mean() - b.mean()) / (2 * np.sqrt(a.std() ** 2 + b.std() ** 2))
-    assert window_drift(t, steady) == pytest.approx(expect, rel=1e-12) and window_drift(t, steady) < 1
+    expect = (b.mean() - a.mean()) / (2 * np.sqrt(a.std() ** 2 + b.std() ** 2))  # signed: second half minus first
+    assert window_drift(t, steady) == pytest.approx(expect, rel=1e-12) and abs(window_drift(t, steady)) < 1
     ramp = steady + 0.2 * (t - 10.0)  # ordering through the window
     assert window_drift(t, ramp) > 1
+    assert window_drift(t, steady - 0.2 * (t - 10.0)) < -1  # losing order: the same size, the other sign
     assert np.isnan(window_drift(t[:3], steady[:3]))  # too few samples in a half
     assert disagreement(1.0, 0.0, 1.0, 0.0) == 0.0 and disagreement(1.0, 0.0, 2.0, 0.0) == np.inf
 

@@ -80,9 +80,9 @@ class Result:
         unsteady = sorted(r for r in self.runs if r in (drifting or {}))
         if unsteady:
             names = ", ".join(_run_label(r, drifting[r]) for r in unsteady)
-            return OPEN, (f"uses runs not steady in the statistics window: {names}; a drift, or a fluctuation "
-                          "slower than the window (then its time spread understates the error): run longer, "
-                          "or more seeds")
+            return OPEN, (f"uses runs not steady in the statistics window: {names}; a drift (with several "
+                          "seeds, one they share), or with one seed a fluctuation slower than the window, whose "
+                          "time spread then understates the error: run longer, or more seeds")
         if not self.effects:
             return OPEN, self.note or "the grid has no a_d values this claim is about"
         verdicts = [e.verdict for e in self.effects]
@@ -589,22 +589,35 @@ def flagged_runs(overlap):
 
 
 def drifting_runs(agg):
-    """(geometry, shape, a_d) -> which quantities drift, for every run whose statistics
-    window is not steady at some seed: the first half of the window disagrees with the
-    second (``*_drift`` > 1, ``studies.common.window_drift``)."""
+    """(geometry, shape, a_d) -> which quantities drift, for every scene whose statistics
+    window is not steady.  ``*_drift`` is the signed difference of the window's halves in
+    units of their spreads (``studies.common.window_drift``).  With one seed a scene drifts
+    when its halves disagree, ``|drift| > 1``: a trend, or a fluctuation slower than the
+    window, whose time spread then understates the error.  With several seeds the claims'
+    noise is the error between seeds, which a slow fluctuation is inside of (its sign
+    differs from seed to seed); what the seeds do not average away is a drift they share:
+    the seeds' mean drift beyond 1 and beyond twice its standard error."""
     out = {}
     for geometry in ("channel", "disk"):
         ds = agg.get(geometry)
         if ds is None:
             continue
         for name in sorted(v for v in ds.data_vars if v.endswith("_drift")):
-            worst = ds[name].max("seed", skipna=True)
             for s in ds["shape"].values:
                 for a in ds["a_d"].values:
-                    value = float(worst.sel(shape=s, a_d=a))
-                    if value > 1.0:
+                    v = np.atleast_1d(ds[name].sel(shape=s, a_d=a).values).astype(float)
+                    v = v[np.isfinite(v)]
+                    if len(v) == 0:
+                        continue
+                    mean = float(v.mean())
+                    if len(v) == 1:
+                        drifts, text = abs(mean) > 1.0, f"{name[:-len('_drift')]} {mean:+.2f}"
+                    else:
+                        err = float(v.std(ddof=1)) / math.sqrt(len(v))
+                        drifts = abs(mean) > 1.0 and abs(mean) > SIGMAS * err
+                        text = f"{name[:-len('_drift')]} {mean:+.2f} ± {err:.2f}, mean of {len(v)} seeds"
+                    if drifts:
                         key = (geometry, str(s), float(a))
-                        text = f"{name[:-len('_drift')]} {value:.2f}"
                         out[key] = f"{out[key]}, {text}" if key in out else text
     return out
 
@@ -703,7 +716,10 @@ def report_markdown(agg, grid_note="", source="`snakemake` (rule `claims`, `prol
     lines += ["", "## Is the statistics window steady?", "",
               "Each run's window is split in two halves in time; a quantity whose halves differ by more than "
               "2 sqrt(s1^2 + s2^2) (s: each half's spread over its frames) drifts, and a claim that uses such a run "
-              "is not resolved (`channel.*_drift`, `disk.*_drift`; docs/speed_accuracy.md, *Where a run becomes steady*).",
+              "is not resolved (`channel.*_drift`, `disk.*_drift`, signed; docs/speed_accuracy.md, *Where a run "
+              "becomes steady*). With several seeds a scene drifts when the seeds' mean drift is beyond 1 and beyond "
+              "twice its standard error: a fluctuation slower than the window has a different sign in each seed and "
+              "is inside the error between seeds that the claims then use.",
               "Runs not steady: " + ("; ".join(_run_label(r, drifting[r]) for r in sorted(drifting))
                                     or "none") + "."]
     lines += ["", "## Claims", "", "| figure | the paper | tested here | verdict | why | measured | from |", "|---|---|---|---|---|---|---|"]

@@ -40,21 +40,23 @@ def disagreement(m1, s1, m2, s2):
 
 
 def window_drift(times, values):
-    """``disagreement`` between the first and the second half (in time) of a window's
-    samples: above 1 the statistics window is not steady (the run still changes in it).
-    NaN with fewer than two samples in a half."""
+    """How far the second half (in time) of a window's samples lies from the first, signed
+    (positive: rising), in the units of ``disagreement``: beyond +-1 the run still changes
+    in its window, or (one seed) fluctuates slower than it.  The sign lets several seeds
+    tell a drift they share from fluctuations, whose signs differ
+    (``claims.drifting_runs``).  NaN with fewer than two samples in a half."""
     times, values = np.asarray(times, float), np.asarray(values, float)
     mid = 0.5 * (times.min() + times.max()) if len(times) else 0.0
     a, b = values[times <= mid], values[times > mid]
     if len(a) < 2 or len(b) < 2:
         return np.nan
-    return float(disagreement(a.mean(), a.std(), b.mean(), b.std()))
+    return float(np.copysign(disagreement(a.mean(), a.std(), b.mean(), b.std()), b.mean() - a.mean()))
 
 
 def add_window_drifts(ds, drift):
     """Store each quantity's ``window_drift`` as the scalar ``NAME_drift`` (the claims
     report marks a run whose window drifts, ``claims.drifting_runs``)."""
     for name, value in drift.items():
-        long_name = (f"{name}: first half of the window against the second, in units of "
-                     "2 sqrt(s1^2 + s2^2); above 1 the window is not steady")
+        long_name = (f"{name}: second half of the window against the first, signed (positive: rising), "
+                     "in units of 2 sqrt(s1^2 + s2^2); beyond +-1 the window is not steady")
         ds[f"{name}_drift"] = ((), value, {"long_name": long_name, "units": "1"})
