@@ -2,7 +2,7 @@
 
 import math
 
-from proliferate.run_cost import benchmark_seconds, previous_cost
+from proliferate.run_cost import benchmark_seconds, previous_cost, scheduling_priority
 
 HEADER = "s\th:m:s\tmax_rss\tmax_vms\tmax_uss\tmax_pss\tio_in\tio_out\tmean_load\tcpu_time\n"
 
@@ -36,3 +36,11 @@ def test_a_file_without_cpu_time_counts_its_wall_time_and_a_broken_one_nothing(t
     (tmp_path / "rod_disk_ad2_seed1.tsv").write_text(HEADER)  # header only: being written
     (tmp_path / "rod_disk_ad2_seed2.tsv").write_text("not a benchmark\n")
     assert previous_cost(str(tmp_path), "rod", "disk", "2") == 95.0
+
+
+def test_a_scene_never_run_is_scheduled_as_the_dearest_known(tmp_path):
+    _bench(tmp_path / "rod_disk_ad1_seed0.tsv", 200.0, 150.0)
+    _bench(tmp_path / "rod_channel_ad1_seed0.tsv", 900.0, 800.0)
+    assert scheduling_priority(str(tmp_path), "rod", "disk", "1") == 150.0  # known: its own cost
+    assert scheduling_priority(str(tmp_path), "ellipse", "disk", "0.5") == 800.0  # unknown: may be the longest
+    assert scheduling_priority(str(tmp_path / "fresh"), "rod", "disk", "1") == 0.0

@@ -37,18 +37,20 @@ def _jobs(output):
 
 def test_the_runs_whose_scene_cost_most_before_start_first(tmp_path):
     """Rule simulate's priority: a scene's CPU seconds from an earlier run's benchmark
-    file (any seed), so that adding seeds starts the dearest runs first; 0 elsewhere."""
+    file (any seed), so that adding seeds starts the dearest runs first; a scene never
+    run counts as the dearest."""
     wd = _copy_workflow(tmp_path)
     os.makedirs(os.path.join(wd, "benchmarks", "simulate"))
     with open(os.path.join(wd, "benchmarks", "simulate", "ellipse_disk_ad0.5_seed0.tsv"), "w") as fh:
         fh.write("s\th:m:s\tmax_rss\tcpu_time\n1307.99\t0:21:47\t400.1\t1203.7\n")
+    with open(os.path.join(wd, "benchmarks", "simulate", "rod_disk_ad2_seed0.tsv"), "w") as fh:
+        fh.write("s\th:m:s\tmax_rss\tcpu_time\n80.3\t0:01:20\t366.0\t73.46\n")
     r = _dry(wd, "--configfile", "config/seeds3.yaml")
     assert r.returncode == 0, r.stderr
-    jobs = r.stdout.split("\n\n")
-    dear = [j for j in jobs if "rule simulate:" in j and "ellipse_disk_ad0.5_seed" in j]
-    other = [j for j in jobs if "rule simulate:" in j and "ellipse_disk_ad0.5_seed" not in j]
-    assert len(dear) == 3 and all("priority: 1203.7" in j for j in dear)
-    assert len(other) == 45 and not any("priority:" in j for j in other)
+    sims = [j for j in r.stdout.split("\n\n") if "rule simulate:" in j]
+    cheap = [j for j in sims if "rod_disk_ad2_seed" in j]
+    assert len(sims) == 48 and len(cheap) == 3 and all("priority: 73.46" in j for j in cheap)
+    assert all("priority: 1203.7" in j for j in sims if j not in cheap)  # known, or never run: the dearest
 
 
 def test_dry_run_of_the_default_config_plans_every_run(workdir):

@@ -15,12 +15,11 @@ def benchmark_seconds(path):
     return float(rec["s"]), float(rec.get("cpu_time") or "nan")
 
 
-def previous_cost(bench_dir, shape, geometry, aspect):
-    """The largest CPU seconds (wall seconds where CPU was not recorded) that a run of this
-    scene took before, any seed, from ``bench_dir/{shape}_{geometry}_ad{aspect}_seed*.tsv``
-    (``aspect`` as the run's name spells it); 0 when none was run or none can be read."""
+def _costs(pattern):
+    """CPU seconds (wall where CPU was not recorded) of every readable benchmark file
+    matching ``pattern``."""
     costs = []
-    for path in glob.glob(os.path.join(glob.escape(bench_dir), f"{shape}_{geometry}_ad{glob.escape(aspect)}_seed*.tsv")):
+    for path in glob.glob(pattern):
         try:
             wall, cpu = benchmark_seconds(path)
         except (OSError, StopIteration, KeyError, ValueError):
@@ -28,4 +27,20 @@ def previous_cost(bench_dir, shape, geometry, aspect):
         cost = cpu if math.isfinite(cpu) else wall
         if math.isfinite(cost):
             costs.append(cost)
-    return max(costs, default=0.0)
+    return costs
+
+
+def previous_cost(bench_dir, shape, geometry, aspect):
+    """The largest CPU seconds (wall seconds where CPU was not recorded) that a run of this
+    scene took before, any seed, from ``bench_dir/{shape}_{geometry}_ad{aspect}_seed*.tsv``
+    (``aspect`` as the run's name spells it); 0 when none was run or none can be read."""
+    return max(_costs(os.path.join(glob.escape(bench_dir), f"{shape}_{geometry}_ad{glob.escape(aspect)}_seed*.tsv")),
+               default=0.0)
+
+
+def scheduling_priority(bench_dir, shape, geometry, aspect):
+    """Rule ``simulate``'s priority: the scene's ``previous_cost``, and for a scene never
+    run the dearest cost of any run in ``bench_dir``: an unknown run may be the longest, and
+    started last it would leave the other cores idle at the end.  0 where nothing ran."""
+    return previous_cost(bench_dir, shape, geometry, aspect) or max(_costs(os.path.join(glob.escape(bench_dir), "*.tsv")),
+                                                                   default=0.0)

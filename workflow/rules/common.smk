@@ -4,7 +4,7 @@ import sys
 
 from snakemake.utils import validate as validate_schema
 
-from proliferate.run_cost import previous_cost
+from proliferate.run_cost import scheduling_priority
 from proliferate.config import PARAMETERS, RUNTIME_KEYS, ConfigError, keys_of_other_kinds, validate as validate_simulation
 from proliferate.speed_accuracy import settings as speed_accuracy_settings
 
@@ -189,9 +189,10 @@ def simulation_params(**overrides):
 def simulation_priority(wildcards):
     """Start the dearest simulations first, so that the cores do not wait on one long run
     at the end: a run's priority is what its scene (any seed) cost before in this working
-    directory (snakemake runs higher priorities first); 0 where it never ran, as in a
-    fresh clone, which then keeps snakemake's own order."""
-    return previous_cost(os.path.join("benchmarks", "simulate"), wildcards.shape, wildcards.geometry, wildcards.aspect)
+    directory, a scene never run counts as the dearest (snakemake runs higher priorities
+    first); 0 everywhere in a fresh clone, which then keeps snakemake's own order."""
+    return scheduling_priority(os.path.join("benchmarks", "simulate"), wildcards.shape, wildcards.geometry,
+                               wildcards.aspect)
 
 
 def run_config(wildcards):
