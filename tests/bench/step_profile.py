@@ -1,0 +1,80 @@
+"""Where an explicit step's time goes, on a frame of a finished run: the particle bodies,
+the cell list, the pair kernel and the whole velocity evaluation, each timed from Python
+on one thread (microseconds per call); for ellipses also how many candidate pairs a
+separating axis rules out, how many the root search finds disjoint, how many touch.
+
+Run: python tests/bench/step_profile.py RUN.nc [T]   (T: the frame's time, default the last)
+(session 17, on session 16's ellipse_channel_ad0.5_seed0.nc at t = 12: the pair kernel is
+1.6 of 1.8 ms; docs/default_run_cost.md)
+"""
+import sys
+import time
+
+import numba
+import numpy as np
+
+from proliferate.config import validate
+from proliferate.contacts.ellipse import separated
+from proliferate.engine import dynamics as D
+from proliferate.engine.model import N_COUNTERS, Particles, build, new_work
+from proliferate.io import read_trajectory
+
+
+def per_call_us(fn, reps=200):
+    fn()
+    t0 = time.perf_counter()
+    for _ in range(reps):
+        fn()
+    return (time.perf_counter() - t0) / reps * 1e6
+
+
+def main(path, t_at=None):
+    numba.set_num_threads(1)
+    tr = read_trajectory(path)
+    k = len(tr) - 1 if t_at is None else int(np.argmin(abs(tr.time - t_at)))
+    f = tr.frames[k]
+    n = len(f["x"])
+    cfg = validate(tr.config)
+    model, grid = build(cfg)
+    cap = 4 * n + 64
+    arr = {}
+    for name in ("x", "y", "theta", "g", "growth_rate"):
+        a = np.zeros(cap)
+        a[:n] = f[name].astype(np.float64)  # the file's float32 pose: a state like the run's, not its own
+        arr[name] = a
+    ids = np.zeros(cap, dtype=np.int64)
+    ids[:n] = f["id"]
+    p = Particles(arr["x"], arr["y"], arr["theta"], arr["g"], arr["growth_rate"], ids)
+    w = new_work(cap)
+    counters = np.zeros(N_COUNTERS, dtype=np.int64)
+    D.particle_bodies(n, model, p.g, p.theta, w)
+    first, pj, pdx = D.skin_pairs(n, grid, p.x, p.y, w.rb, 0.0)
+    times = {
+        "bodies": per_call_us(lambda: D.particle_bodies(n, model, p.g, p.theta, w)),
+        "cell list": per_call_us(lambda: D.skin_pairs(n, grid, p.x, p.y, w.rb, 0.0)),
+        "pair kernel": per_call_us(lambda: D.pair_forces(n, model, p.x, p.y, w, first, pj, pdx, False)),
+        "velocities (all of it)": per_call_us(lambda: D.velocities(n, model, grid, p.x, p.y, p.theta, p.g, w,
+                                                                   counters, True)),
+    }
+    print(f"{path}: t = {tr.time[k]:.2f}, {n} particles, {first[n]} candidate pairs; microseconds per call, one thread")
+    for name, us in times.items():
+        print(f"  {name}: {us:.1f}")
+    if cfg["shape"] == "ellipse":
+        _out, kind, _m = D.pair_forces(n, model, p.x, p.y, w, first, pj, pdx, False)
+        n_sep = n_disjoint = n_touch = 0
+        for i in range(n):
+            for q in range(first[i], first[i + 1]):
+                j = pj[q]
+                if separated(p.x[i], p.y[i], w.c[i], w.s[i], w.hx[i], w.hy[i],
+                             p.x[j] + pdx[q], p.y[j], w.c[j], w.s[j], w.hx[j], w.hy[j]):
+                    n_sep += 1
+                elif kind[q] == 0:
+                    n_disjoint += 1
+                else:
+                    n_touch += 1
+        print(f"  pairs: {n_sep} ruled out by a separating axis, {n_disjoint} found disjoint by the root search, "
+              f"{n_touch} touching")
+
+
+if __name__ == "__main__":
+    main(sys.argv[1], float(sys.argv[2]) if len(sys.argv) > 2 else None)
