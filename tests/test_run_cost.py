@@ -2,7 +2,7 @@
 
 import math
 
-from proliferate.run_cost import benchmark_seconds, previous_cost, scheduling_priority
+from proliferate.run_cost import benchmark_seconds, previous_cost, scene_costs, scheduling_priority
 
 HEADER = "s\th:m:s\tmax_rss\tmax_vms\tmax_uss\tmax_pss\tio_in\tio_out\tmean_load\tcpu_time\n"
 
@@ -25,22 +25,24 @@ def test_the_previous_cost_of_a_scene_is_its_dearest_seed_and_no_other_scene(tmp
     _bench(tmp_path / "rod_disk_ad1.5_seed0.tsv", 900.0, 800.0)  # another a_d, not a seed of ad1
     _bench(tmp_path / "rod_channel_ad1_seed0.tsv", 900.0, 800.0)
     _bench(tmp_path / "ellipse_disk_ad1_seed0.tsv", 900.0, 800.0)
-    assert previous_cost(str(tmp_path), "rod", "disk", "1") == 240.0
-    assert previous_cost(str(tmp_path), "rod", "disk", "1.5") == 800.0
-    assert previous_cost(str(tmp_path), "rod", "disk", "4") == 0.0
-    assert previous_cost(str(tmp_path / "missing"), "rod", "disk", "1") == 0.0
+    costs = scene_costs(str(tmp_path))
+    assert previous_cost(costs, "rod", "disk", "1") == 240.0
+    assert previous_cost(costs, "rod", "disk", "1.5") == 800.0
+    assert previous_cost(costs, "rod", "disk", "4") == 0.0
+    assert previous_cost(scene_costs(str(tmp_path / "missing")), "rod", "disk", "1") == 0.0
 
 
 def test_a_file_without_cpu_time_counts_its_wall_time_and_a_broken_one_nothing(tmp_path):
     _bench(tmp_path / "rod_disk_ad2_seed0.tsv", 95.0, "")
     (tmp_path / "rod_disk_ad2_seed1.tsv").write_text(HEADER)  # header only: being written
     (tmp_path / "rod_disk_ad2_seed2.tsv").write_text("not a benchmark\n")
-    assert previous_cost(str(tmp_path), "rod", "disk", "2") == 95.0
+    assert previous_cost(scene_costs(str(tmp_path)), "rod", "disk", "2") == 95.0
 
 
 def test_a_scene_never_run_is_scheduled_as_the_dearest_known(tmp_path):
     _bench(tmp_path / "rod_disk_ad1_seed0.tsv", 200.0, 150.0)
     _bench(tmp_path / "rod_channel_ad1_seed0.tsv", 900.0, 800.0)
-    assert scheduling_priority(str(tmp_path), "rod", "disk", "1") == 150.0  # known: its own cost
-    assert scheduling_priority(str(tmp_path), "ellipse", "disk", "0.5") == 800.0  # unknown: may be the longest
-    assert scheduling_priority(str(tmp_path / "fresh"), "rod", "disk", "1") == 0.0
+    costs = scene_costs(str(tmp_path))
+    assert scheduling_priority(costs, "rod", "disk", "1") == 150.0  # known: its own cost
+    assert scheduling_priority(costs, "ellipse", "disk", "0.5") == 800.0  # unknown: may be the longest
+    assert scheduling_priority(scene_costs(str(tmp_path / "fresh")), "rod", "disk", "1") == 0.0

@@ -15,32 +15,31 @@ def benchmark_seconds(path):
     return float(rec["s"]), float(rec.get("cpu_time") or "nan")
 
 
-def _costs(pattern):
-    """CPU seconds (wall where CPU was not recorded) of every readable benchmark file
-    matching ``pattern``."""
-    costs = []
-    for path in glob.glob(pattern):
+def scene_costs(bench_dir):
+    """{scene: the largest CPU seconds (wall where CPU was not recorded) of any seed's run}
+    from ``bench_dir/{shape}_{geometry}_ad{aspect}_seed{seed}.tsv``, every file read once;
+    a file being written, or not a benchmark, gives no estimate."""
+    costs = {}
+    for path in glob.glob(os.path.join(glob.escape(bench_dir), "*_seed*.tsv")):
+        scene = os.path.basename(path).rsplit("_seed", 1)[0]
         try:
             wall, cpu = benchmark_seconds(path)
         except (OSError, StopIteration, KeyError, ValueError):
-            continue  # a file being written, or not a benchmark: no estimate from it
+            continue
         cost = cpu if math.isfinite(cpu) else wall
         if math.isfinite(cost):
-            costs.append(cost)
+            costs[scene] = max(cost, costs.get(scene, cost))
     return costs
 
 
-def previous_cost(bench_dir, shape, geometry, aspect):
-    """The largest CPU seconds (wall seconds where CPU was not recorded) that a run of this
-    scene took before, any seed, from ``bench_dir/{shape}_{geometry}_ad{aspect}_seed*.tsv``
-    (``aspect`` as the run's name spells it); 0 when none was run or none can be read."""
-    return max(_costs(os.path.join(glob.escape(bench_dir), f"{shape}_{geometry}_ad{glob.escape(aspect)}_seed*.tsv")),
-               default=0.0)
+def previous_cost(costs, shape, geometry, aspect):
+    """What a run of this scene cost before (``scene_costs``; ``aspect`` as the run's name
+    spells it), 0 when it never ran."""
+    return costs.get(f"{shape}_{geometry}_ad{aspect}", 0.0)
 
 
-def scheduling_priority(bench_dir, shape, geometry, aspect):
+def scheduling_priority(costs, shape, geometry, aspect):
     """Rule ``simulate``'s priority: the scene's ``previous_cost``, and for a scene never
-    run the dearest cost of any run in ``bench_dir``: an unknown run may be the longest, and
-    started last it would leave the other cores idle at the end.  0 where nothing ran."""
-    return previous_cost(bench_dir, shape, geometry, aspect) or max(_costs(os.path.join(glob.escape(bench_dir), "*.tsv")),
-                                                                   default=0.0)
+    run the dearest cost of any: an unknown run may be the longest, and started last it
+    would leave the other cores idle at the end.  0 where nothing ran."""
+    return previous_cost(costs, shape, geometry, aspect) or max(costs.values(), default=0.0)
