@@ -48,6 +48,7 @@ CONTAINED_2_IN_1 = 3
 
 @jit(inline="always")
 def _f(t, A, B, C, D, E):
+    """f and its first three derivatives at t."""
     c = np.cos(t)
     s = np.sin(t)
     c2 = c * c - s * s
@@ -55,7 +56,8 @@ def _f(t, A, B, C, D, E):
     f = E + C * c + D * s + A * c2 + B * s2
     df = -C * s + D * c - 2.0 * A * s2 + 2.0 * B * c2
     d2f = -C * c - D * s - 4.0 * A * c2 - 4.0 * B * s2
-    return f, df, d2f
+    d3f = C * s - D * c + 8.0 * A * s2 - 8.0 * B * c2
+    return f, df, d2f, d3f
 
 
 # Below this angular span a chord's two ends are re-solved relative to the extremum
@@ -66,7 +68,8 @@ CLOSE_PAIR_SPAN = 0.05
 
 @jit(inline="always")
 def _g(te, u, A, B, C, D):
-    """f(te + u) - f(te) without cancellation (difference formulas), and f'(te + u)."""
+    """f(te + u) - f(te) without cancellation (difference formulas), f'(te + u) and
+    f''(te + u)."""
     su2 = np.sin(0.5 * u)
     su = np.sin(u)
     sh1 = np.sin(te + 0.5 * u)
@@ -77,8 +80,11 @@ def _g(te, u, A, B, C, D):
     t = te + u
     c = np.cos(t)
     s = np.sin(t)
-    dg = -C * s + D * c - 2.0 * A * (2.0 * s * c) + 2.0 * B * (c * c - s * s)
-    return g, dg
+    c2 = c * c - s * s
+    s2 = 2.0 * s * c
+    dg = -C * s + D * c - 2.0 * A * s2 + 2.0 * B * c2
+    d2g = -C * c - D * s - 4.0 * A * c2 - 4.0 * B * s2
+    return g, dg, d2g
 
 
 # what _newton solves: f = 0, f' = 0, or f(te + u) - f(te) = target (for u)
@@ -87,28 +93,108 @@ ROOT, EXTREMUM, OFFSET = 0, 1, 2
 
 @jit(inline="always")
 def _residual(mode, t, A, B, C, D, E, te, target):
-    """The function whose zero ``_newton`` seeks, and its derivative."""
+    """The function whose zero ``_newton`` seeks, and its first two derivatives."""
     if mode == OFFSET:
-        g, dg = _g(te, t, A, B, C, D)
-        return g - target, dg
-    f, df, d2f = _f(t, A, B, C, D, E)
+        g, dg, d2g = _g(te, t, A, B, C, D)
+        return g - target, dg, d2g
+    f, df, d2f, d3f = _f(t, A, B, C, D, E)
     if mode == ROOT:
-        return f, df
-    return df, d2f
+        return f, df, d2f
+    return df, d2f, d3f
+
+
+@jit(inline="always")
+def _third_derivative_bound(mode, A, B, C, D):
+    """Bound on the third derivative of the residual ``mode`` (the k-th harmonic of f
+    scales by k per derivative)."""
+    if mode == EXTREMUM:
+        return abs(C) + abs(D) + 16.0 * (abs(A) + abs(B))
+    return abs(C) + abs(D) + 8.0 * (abs(A) + abs(B))
+
+
+@jit(inline="always")
+def _inverse_hermite_start(lo, hi, rlo, rhi, dlo, dhi):
+    """Start for ``_newton``: the zero of the residual by cubic Hermite interpolation of
+    its inverse (t as a function of r, with slopes 1/dlo, 1/dhi at the ends), a closed
+    form that lands within ~h^4 of the root where regula falsi lands within ~h^2.  Only
+    where the residual is monotone at both ends (slopes agree with the secant);
+    otherwise the regula-falsi point.  Any start is safe: ``_newton`` keeps the bracket."""
+    dr = rhi - rlo
+    w = -rlo / dr
+    secant = dr / (hi - lo)
+    if not (dlo * secant > 0.0 and dhi * secant > 0.0):
+        return lo + (hi - lo) * w
+    w2 = w * w
+    w3 = w2 * w
+    return ((2.0 * w3 - 3.0 * w2 + 1.0) * lo + (3.0 * w2 - 2.0 * w3) * hi
+            + (w3 - 2.0 * w2 + w) * dr / dlo + (w3 - w2) * dr / dhi)
+
+
+@jit(inline="always")
+def _hermite_start(lo, hi, rlo, rhi, dlo, dhi):
+    """Start for ``_newton``: a root of the cubic Hermite interpolant of the end values
+    ``rlo``, ``rhi`` (opposite signs) and slopes ``dlo``, ``dhi``, by three safeguarded
+    Newton steps on the cubic from the regula-falsi point (no trigonometry).  It lands
+    within ~h^4 of the root where regula falsi lands within ~h^2; any start is safe,
+    since ``_newton`` keeps the bracket."""
+    h = hi - lo
+    m0 = h * dlo
+    m1 = h * dhi
+    a = 0.0
+    b = 1.0
+    neg_a = rlo < 0.0
+    s = rlo / (rlo - rhi)
+    for _ in range(3):
+        s2 = s * s
+        s3 = s2 * s
+        p = (2.0 * s3 - 3.0 * s2 + 1.0) * rlo + (s3 - 2.0 * s2 + s) * m0 + (3.0 * s2 - 2.0 * s3) * rhi + (s3 - s2) * m1
+        dp = 6.0 * (s2 - s) * (rlo - rhi) + (3.0 * s2 - 4.0 * s + 1.0) * m0 + (3.0 * s2 - 2.0 * s) * m1
+        if (p < 0.0) == neg_a:
+            a = s
+        else:
+            b = s
+        sn = s - p / dp if dp != 0.0 else 0.5 * (a + b)
+        s = sn if a < sn < b else 0.5 * (a + b)
+    return lo + h * s
+
+
+@jit(inline="always")
+def _dip_root_offsets(fe, d2fe, d3fe):
+    """Offsets (before, after) from an extremum te (value fe, f'' and f''' there) to the
+    two roots of f, from its cubic Taylor model: fe + f'' u^2 / 2 + f''' u^3 / 6 = 0,
+    i.e. u = u0 / sqrt(1 +- f''' u0 / (3 f'')) with u0 the parabola's sqrt(-2 fe / f'').
+    NaN (no start) if the model has no such roots."""
+    if not (fe * d2fe < 0.0):
+        return np.nan, np.nan
+    u0 = np.sqrt(-2.0 * fe / d2fe)
+    c = d3fe * u0 / (3.0 * d2fe)
+    before = u0 / np.sqrt(1.0 - c) if c < 1.0 else u0
+    after = u0 / np.sqrt(1.0 + c) if c > -1.0 else u0
+    return before, after
 
 
 @jit()
-def _newton(mode, lo, hi, rlo, rhi, A, B, C, D, E, te=0.0, target=0.0):
+def _newton(mode, lo, hi, rlo, rhi, A, B, C, D, E, te=0.0, target=0.0, start=np.nan):
     """Zero in [lo, hi] of the residual ``mode`` (values rlo, rhi of opposite sign at the
-    ends): Newton from the regula-falsi point, bisection whenever a step would leave
-    the bracket; stops once a Newton step is below about one ulp."""
+    ends), from ``start`` if given (else the regula-falsi point).
+
+    Halley steps (third order; the residual's second derivative costs no trigonometry
+    beyond its first), bisection whenever a step would leave the bracket.  Stops once the
+    step, or the error left after it (``K |step|^3``, K bounded from f'' and a bound on
+    f'''), is below about one ulp.  From the starts the callers give (an inverse Hermite
+    interpolation, the parabola about an extremum, the roots already found) it takes
+    one or two evaluations, where Newton from regula falsi took about seven
+    (``tests/bench/root_polish.py``)."""
     neg_lo = rlo < 0.0
-    t = lo + (hi - lo) * rlo / (rlo - rhi)
+    t = start
+    if not (t == t):
+        t = lo + (hi - lo) * rlo / (rlo - rhi)
     if not (lo < t < hi):
         t = 0.5 * (lo + hi)
     ulps = 2.0 if mode == ROOT else 4.0
+    m3 = _third_derivative_bound(mode, A, B, C, D)
     for _ in range(60):
-        r, dr = _residual(mode, t, A, B, C, D, E, te, target)
+        r, dr, d2r = _residual(mode, t, A, B, C, D, E, te, target)
         if r == 0.0:
             return t
         if (r < 0.0) == neg_lo:
@@ -116,11 +202,16 @@ def _newton(mode, lo, hi, rlo, rhi, A, B, C, D, E, te=0.0, target=0.0):
         else:
             hi = t
         tol = ulps * _EPS * (abs(t) if mode == OFFSET else max(abs(t), 1.0))
-        if dr != 0.0:
-            step = r / dr
-            if abs(step) <= tol:
-                return t - step
+        den = 2.0 * dr * dr - r * d2r
+        if dr != 0.0 and den != 0.0:
+            step = 2.0 * r * dr / den
             tn = t - step
+            if tn == t:
+                return t
+            a = abs(step)
+            k = (0.5 * d2r / dr) ** 2 + m3 / (6.0 * abs(dr))
+            if (a <= tol or k * a * a * a <= 0.25 * tol) and lo <= tn <= hi:
+                return tn
         else:
             tn = 0.5 * (lo + hi)
         if not (lo < tn < hi):
@@ -145,12 +236,13 @@ def chord_midangle(ta, tb, A, B, C, D, E):
     span = tb - ta
     if span >= CLOSE_PAIR_SPAN or span <= 0.0:
         return 0.5 * (ta + tb), 0.5 * span
-    _fa, dfa, _ = _f(ta, A, B, C, D, E)
-    _fb, dfb, _ = _f(tb, A, B, C, D, E)
+    _fa, dfa, d2fa, _ = _f(ta, A, B, C, D, E)
+    _fb, dfb, d2fb, _ = _f(tb, A, B, C, D, E)
     if not (dfa < 0.0 < dfb) and not (dfb < 0.0 < dfa):
         return 0.5 * (ta + tb), 0.5 * span
-    te = _newton(EXTREMUM, ta, tb, dfa, dfb, A, B, C, D, E)
-    fe, _d, _d2 = _f(te, A, B, C, D, E)
+    te = _newton(EXTREMUM, ta, tb, dfa, dfb, A, B, C, D, E,
+                 start=_inverse_hermite_start(ta, tb, dfa, dfb, d2fa, d2fb))
+    fe, _d, _d2, _d3 = _f(te, A, B, C, D, E)
     if not (fe < 0.0):
         # a dip decided by refined_f that the coefficients round to the wrong side: its
         # ends are already placed symmetrically about the extremum
@@ -159,10 +251,11 @@ def chord_midangle(ta, tb, A, B, C, D, E):
     lo = ta - te - 0.5 * span
     hi = tb - te + 0.5 * span
     # g - target is positive outside the chord and equals -target at u = 0
-    glo, _ = _g(te, lo, A, B, C, D)
-    ghi, _ = _g(te, hi, A, B, C, D)
-    um = _newton(OFFSET, lo, 0.0, glo - target, -target, A, B, C, D, E, te, target)
-    up = _newton(OFFSET, 0.0, hi, -target, ghi - target, A, B, C, D, E, te, target)
+    glo, _dg, _d2g = _g(te, lo, A, B, C, D)
+    ghi, _dg, _d2g = _g(te, hi, A, B, C, D)
+    # the roots found already are the starts: only the formulas differ
+    um = _newton(OFFSET, lo, 0.0, glo - target, -target, A, B, C, D, E, te, target, ta - te)
+    up = _newton(OFFSET, 0.0, hi, -target, ghi - target, A, B, C, D, E, te, target, tb - te)
     return te + 0.5 * (um + up), 0.5 * (up - um)
 
 
@@ -284,6 +377,48 @@ def circle_frame_coefficients(x1, y1, c1, s1, a1, b1, x2, y2, c2, s2, a2, b2):
     return A, B, C, D, E, err, qx, qy
 
 
+@jit(inline="always")
+def _hermite_value(s, f0, f1, m0, m1):
+    """The cubic Hermite interpolant on [0, 1] (values f0, f1, scaled slopes m0, m1) at s."""
+    s2 = s * s
+    s3 = s2 * s
+    return (2.0 * s3 - 3.0 * s2 + 1.0) * f0 + (s3 - 2.0 * s2 + s) * m0 + (3.0 * s2 - 2.0 * s3) * f1 + (s3 - s2) * m1
+
+
+@jit(inline="always")
+def _hermite_excludes_dip(f0, f1, df0, df1, sg, bound):
+    """True if f keeps the sign ``sg`` over one sample interval, proven from its end
+    values and slopes: the Hermite cubic through them stays beyond ``bound`` (its
+    interpolation error, max|f''''| h^4 / 384, plus rounding) from zero.  A far sharper
+    test than the curvature bound (the error shrinks as h^4, not h^2): most candidate
+    dips of touching pairs end here, before any root search."""
+    m0 = _H * df0
+    m1 = _H * df1
+    a2 = 6.0 * (f0 - f1) + 3.0 * (m0 + m1)
+    a1 = -6.0 * (f0 - f1) - 4.0 * m0 - 2.0 * m1
+    a0 = m0
+    low = min(sg * f0, sg * f1)
+    if a2 != 0.0:
+        disc = a1 * a1 - 4.0 * a2 * a0
+        if disc >= 0.0:
+            r = np.sqrt(disc)
+            for s in ((-a1 - r) / (2.0 * a2), (-a1 + r) / (2.0 * a2)):
+                if 0.0 < s < 1.0:
+                    low = min(low, sg * _hermite_value(s, f0, f1, m0, m1))
+    elif a1 != 0.0:
+        s = -a0 / a1
+        if 0.0 < s < 1.0:
+            low = min(low, sg * _hermite_value(s, f0, f1, m0, m1))
+    return low > bound
+
+
+@jit(inline="always")
+def _sample_d2f(k, A, B, C, D):
+    """f'' at the k-th sample angle (k taken modulo N_SAMPLES), from the tables."""
+    k %= N_SAMPLES
+    return -C * _COS[k] - D * _SIN[k] - 4.0 * A * _COS2[k] - 4.0 * B * _SIN2[k]
+
+
 @jit()
 def circle_frame_roots(A, B, C, D, E, err, roots, entering, pose):
     """Roots of f on [0, 2pi), sorted, into ``roots``; ``entering[k]`` is True where the
@@ -294,6 +429,8 @@ def circle_frame_roots(A, B, C, D, E, err, roots, entering, pose):
     n = 0
     # bound on |f''|: deviation from the chord over one interval is at most M h^2 / 8
     bow = (abs(C) + abs(D) + 4.0 * abs(A) + 4.0 * abs(B)) * _H * _H / 8.0
+    # bound on |f - Hermite cubic| over one interval (max|f''''| h^4 / 384) plus rounding
+    hermite_error = (abs(C) + abs(D) + 16.0 * (abs(A) + abs(B))) * _H ** 4 / 384.0 + err
     f_first = E + C + A  # t = 0
     df_first = D + 2.0 * B
     f0 = f_first
@@ -322,7 +459,8 @@ def circle_frame_roots(A, B, C, D, E, err, roots, entering, pose):
         in1 = f1 < 0.0
         if in0 != in1:
             if n < 6:
-                roots[n] = _newton(ROOT, t0, t1, fa, f1, A, B, C, D, E)
+                roots[n] = _newton(ROOT, t0, t1, fa, f1, A, B, C, D, E,
+                                   start=_hermite_start(t0, t1, fa, f1, dfa, df1))
                 entering[n] = in1
             n += 1
             continue
@@ -333,8 +471,12 @@ def circle_frame_roots(A, B, C, D, E, err, roots, entering, pose):
         # ... and end values close enough to zero for the curvature to reach it
         if min(sg * fa, sg * f1) > bow:
             continue
-        te = _newton(EXTREMUM, t0, t1, dfa, df1, A, B, C, D, E)
-        fe, _d, d2fe = _f(te, A, B, C, D, E)
+        if _hermite_excludes_dip(fa, f1, dfa, df1, sg, hermite_error):
+            continue
+        te = _newton(EXTREMUM, t0, t1, dfa, df1, A, B, C, D, E,
+                     start=_inverse_hermite_start(t0, t1, dfa, df1, _sample_d2f(k, A, B, C, D),
+                                                  _sample_d2f(k + 1, A, B, C, D)))
+        fe, _dfe, d2fe, d3fe = _f(te, A, B, C, D, E)
         if not (sg * fe < -err) and abs(fe) <= err:
             # too shallow for the coefficients: decide from the inputs; the chord is then
             # far below the angular span at which the parabola around te is exact
@@ -350,9 +492,10 @@ def circle_frame_roots(A, B, C, D, E, err, roots, entering, pose):
             continue
         if sg * fe < -err:
             if n < 5:
-                roots[n] = _newton(ROOT, t0, te, fa, fe, A, B, C, D, E)
+                before, after = _dip_root_offsets(fe, d2fe, d3fe)
+                roots[n] = _newton(ROOT, t0, te, fa, fe, A, B, C, D, E, start=te - before)
                 entering[n] = not in0
-                roots[n + 1] = _newton(ROOT, te, t1, fe, f1, A, B, C, D, E)
+                roots[n + 1] = _newton(ROOT, te, t1, fe, f1, A, B, C, D, E, start=te + after)
                 entering[n + 1] = in0
             n += 2
     if n > 6:
