@@ -16,8 +16,10 @@ Method (no quartic is ever solved):
    brackets one root; an interval whose end values share a sign but whose slopes point
    towards zero at both ends may hide a dip, found as the root of ``f'`` and kept only
    if ``f`` there is negative beyond its rounding error bound.
-4. Polish each bracketed root by safeguarded Newton on ``f`` (never leaving the
-   bracket), so each angle is good to about one ulp.
+4. Polish each bracketed root by safeguarded Halley steps on ``f`` (never leaving the
+   bracket) from a close start (the root of the cubic Hermite interpolant of the
+   samples' values and slopes; for a dip, the cubic Taylor model about its extremum),
+   so each angle is good to about one ulp after one or two evaluations.
 5. Chords are built in the circle frame from the half-angle identities
    ``x(t_b) - x(t_a) = 2 sin((t_b - t_a)/2) (-sin t_m, cos t_m)``, so a tiny chord keeps
    a direction accurate to the float64 floor.
