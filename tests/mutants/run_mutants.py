@@ -18,6 +18,12 @@ ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)
 
 # name: (file under src/proliferate, text, replacement, test node ids)
 MUTANTS = {
+    "ellipse root search stops a Halley step early": (
+        "contacts/ellipse.py", "k * a * a * a <= 0.25 * tol", "k * a * a * a <= 1e6 * tol",
+        ["tests/test_contacts_ellipse.py::test_counts_and_points_match_reference"]),
+    "ellipse dip filter ignores the Hermite error": (
+        "contacts/ellipse.py", "return low > bound", "return low > 0.0",
+        ["tests/test_contacts_ellipse.py::test_counts_and_points_match_reference"]),
     "rod torque sign on particle 2": (
         "contacts/forces.py", "    tau2 = -((cx - x2) * fy - (cy - y2) * fx)", "    tau2 = ((cx - x2) * fy - (cy - y2) * fx)",
         ["tests/test_contacts_rounded_rect.py::test_parallel_flat_sides_use_the_midpoint_of_the_overlap"]),
