@@ -19,42 +19,22 @@ import time
 import numba
 import numpy as np
 
-from proliferate.config import validate
 from proliferate.contacts import ellipse as E
-from proliferate.engine import dynamics as D
-from proliferate.engine.model import Particles, build, new_work
-from proliferate.io import read_trajectory
+from step_profile import FrameState
 
 MODES = {0: "root", 1: "extremum", 2: "offset"}
 
 
-def frame_pairs(path, t_at):
-    """Candidate pairs of one frame as the engine hands them to the kernel, and the
-    state to time the kernel on."""
-    tr = read_trajectory(path)
-    k = len(tr) - 1 if t_at is None else int(np.argmin(abs(tr.time - t_at)))
-    f = tr.frames[k]
-    n = len(f["x"])
-    model, grid = build(validate(tr.config))
-    cap = 4 * n + 64
-    arr = {}
-    for name in ("x", "y", "theta", "g", "growth_rate"):
-        a = np.zeros(cap)
-        a[:n] = f[name].astype(np.float64)
-        arr[name] = a
-    ids = np.zeros(cap, dtype=np.int64)
-    ids[:n] = f["id"]
-    p = Particles(arr["x"], arr["y"], arr["theta"], arr["g"], arr["growth_rate"], ids)
-    w = new_work(cap)
-    D.particle_bodies(n, model, p.g, p.theta, w)
-    first, pj, pdx = D.skin_pairs(n, grid, p.x, p.y, w.rb, 0.0)
+def candidate_rows(fs):
+    """The candidate pairs of a ``FrameState`` as the kernel's argument tuples."""
+    p, w = fs.p, fs.w
     rows = []
-    for i in range(n):
-        for q in range(first[i], first[i + 1]):
-            j = pj[q]
+    for i in range(fs.n):
+        for q in range(fs.first[i], fs.first[i + 1]):
+            j = fs.pj[q]
             rows.append((p.x[i], p.y[i], w.c[i], w.s[i], w.hx[i], w.hy[i],
-                         p.x[j] + pdx[q], p.y[j], w.c[j], w.s[j], w.hx[j], w.hy[j]))
-    return rows, (n, model, p, w, first, pj, pdx), tr.time[k]
+                         p.x[j] + fs.pdx[q], p.y[j], w.c[j], w.s[j], w.hx[j], w.hy[j]))
+    return rows
 
 
 def count_evaluations(rows):
@@ -98,13 +78,11 @@ def count_evaluations(rows):
     return touching, counts
 
 
-def kernel_us(state, reps=200):
-    n, model, p, w, first, pj, pdx = state
-    run = lambda: D.pair_forces(n, model, p.x, p.y, w, first, pj, pdx, False)
-    run()
+def kernel_us(fs, reps=200):
+    fs.pair_forces()
     t0 = time.perf_counter()
     for _ in range(reps):
-        run()
+        fs.pair_forces()
     return (time.perf_counter() - t0) / reps * 1e6
 
 
@@ -115,11 +93,12 @@ def main():
     ap.add_argument("--label", default="this tree")
     args = ap.parse_args()
     numba.set_num_threads(1)
-    rows, state, t = frame_pairs(args.run, args.t)
+    fs = FrameState(args.run, args.t)
+    rows = candidate_rows(fs)
     touching, counts = count_evaluations(rows)
     per = {m: (c[1] / c[0] if c[0] else float("nan")) for m, c in counts.items()}
-    us = kernel_us(state)
-    print(f"| {args.label} | t = {t:.1f}: {len(rows)} candidate pairs, {touching} touching | "
+    us = kernel_us(fs)
+    print(f"| {args.label} | t = {fs.t:.1f}: {len(rows)} candidate pairs, {touching} touching | "
           + " | ".join(f"{per[m]:.2f} ({counts[m][0]})" for m in MODES) + f" | {us:.0f} |")
 
 

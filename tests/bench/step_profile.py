@@ -28,39 +28,53 @@ def per_call_us(fn, reps=200):
     return (time.perf_counter() - t0) / reps * 1e6
 
 
+class FrameState:
+    """One frame of a run as the engine's state: the model and grid, particles ``p`` (the
+    file's float32 pose: a state like the run's, not its own), bodies ``w`` and the cell
+    list's candidate pairs (``first``, ``pj``, ``pdx``)."""
+
+    def __init__(self, path, t_at=None):
+        tr = read_trajectory(path)
+        k = len(tr) - 1 if t_at is None else int(np.argmin(abs(tr.time - t_at)))
+        f = tr.frames[k]
+        self.t = tr.time[k]
+        self.n = n = len(f["x"])
+        self.cfg = validate(tr.config)
+        self.model, self.grid = build(self.cfg)
+        cap = 4 * n + 64
+        arr = {}
+        for name in ("x", "y", "theta", "g", "growth_rate"):
+            a = np.zeros(cap)
+            a[:n] = f[name].astype(np.float64)
+            arr[name] = a
+        ids = np.zeros(cap, dtype=np.int64)
+        ids[:n] = f["id"]
+        self.p = Particles(arr["x"], arr["y"], arr["theta"], arr["g"], arr["growth_rate"], ids)
+        self.w = new_work(cap)
+        D.particle_bodies(n, self.model, self.p.g, self.p.theta, self.w)
+        self.first, self.pj, self.pdx = D.skin_pairs(n, self.grid, self.p.x, self.p.y, self.w.rb, 0.0)
+
+    def pair_forces(self):
+        return D.pair_forces(self.n, self.model, self.p.x, self.p.y, self.w, self.first, self.pj, self.pdx, False)
+
+
 def main(path, t_at=None):
     numba.set_num_threads(1)
-    tr = read_trajectory(path)
-    k = len(tr) - 1 if t_at is None else int(np.argmin(abs(tr.time - t_at)))
-    f = tr.frames[k]
-    n = len(f["x"])
-    cfg = validate(tr.config)
-    model, grid = build(cfg)
-    cap = 4 * n + 64
-    arr = {}
-    for name in ("x", "y", "theta", "g", "growth_rate"):
-        a = np.zeros(cap)
-        a[:n] = f[name].astype(np.float64)  # the file's float32 pose: a state like the run's, not its own
-        arr[name] = a
-    ids = np.zeros(cap, dtype=np.int64)
-    ids[:n] = f["id"]
-    p = Particles(arr["x"], arr["y"], arr["theta"], arr["g"], arr["growth_rate"], ids)
-    w = new_work(cap)
+    fs = FrameState(path, t_at)
+    n, model, grid, cfg, p, w, first, pj, pdx = fs.n, fs.model, fs.grid, fs.cfg, fs.p, fs.w, fs.first, fs.pj, fs.pdx
     counters = np.zeros(N_COUNTERS, dtype=np.int64)
-    D.particle_bodies(n, model, p.g, p.theta, w)
-    first, pj, pdx = D.skin_pairs(n, grid, p.x, p.y, w.rb, 0.0)
     times = {
         "bodies": per_call_us(lambda: D.particle_bodies(n, model, p.g, p.theta, w)),
         "cell list": per_call_us(lambda: D.skin_pairs(n, grid, p.x, p.y, w.rb, 0.0)),
-        "pair kernel": per_call_us(lambda: D.pair_forces(n, model, p.x, p.y, w, first, pj, pdx, False)),
+        "pair kernel": per_call_us(fs.pair_forces),
         "velocities (all of it)": per_call_us(lambda: D.velocities(n, model, grid, p.x, p.y, p.theta, p.g, w,
                                                                    counters, True)),
     }
-    print(f"{path}: t = {tr.time[k]:.2f}, {n} particles, {first[n]} candidate pairs; microseconds per call, one thread")
+    print(f"{path}: t = {fs.t:.2f}, {n} particles, {first[n]} candidate pairs; microseconds per call, one thread")
     for name, us in times.items():
         print(f"  {name}: {us:.1f}")
     if cfg["shape"] == "ellipse":
-        _out, kind, _m = D.pair_forces(n, model, p.x, p.y, w, first, pj, pdx, False)
+        _out, kind, _m = fs.pair_forces()
         n_sep = n_disjoint = n_touch = 0
         for i in range(n):
             for q in range(first[i], first[i + 1]):
