@@ -21,9 +21,14 @@ MUTANTS = {
     "ellipse root search stops a Halley step early": (
         "contacts/ellipse.py", "k * a * a * a <= 0.25 * tol", "k * a * a * a <= 1e6 * tol",
         ["tests/test_contacts_ellipse.py::test_counts_and_points_match_reference"]),
+    "ellipse dip start's cubic correction on the wrong side": (
+        "contacts/ellipse.py", "before = u0 / np.sqrt(1.0 - c) if c < 1.0 else u0",
+        "before = u0 / np.sqrt(1.0 + c) if c > -1.0 else u0",
+        ["tests/test_root_search.py::test_the_dip_start_from_the_cubic_taylor_model"]),
     "ellipse dip filter ignores the Hermite error": (
         "contacts/ellipse.py", "return low > bound", "return low > 0.0",
-        ["tests/test_contacts_ellipse.py::test_counts_and_points_match_reference"]),
+        ["tests/test_contacts_ellipse.py::test_counts_and_points_match_reference",
+         "tests/test_root_search.py::test_the_hermite_bound_never_rules_out_a_real_dip"]),
     "rod torque sign on particle 2": (
         "contacts/forces.py", "    tau2 = -((cx - x2) * fy - (cy - y2) * fx)", "    tau2 = ((cx - x2) * fy - (cy - y2) * fx)",
         ["tests/test_contacts_rounded_rect.py::test_parallel_flat_sides_use_the_midpoint_of_the_overlap"]),
