@@ -1,4 +1,4 @@
-# Default reproduction: laptop scale (2 cores: 62 to 82 minutes on this project's machines,
+# Default reproduction: laptop scale (2 cores: 62 to 82 minutes on this project's machines, 77 with session 18's faster ellipses;
 # docs/default_run_cost.md). See README.md.
 grid:
   shape: [rod, ellipse]
