@@ -133,6 +133,14 @@ def _inverse_hermite_start(lo, hi, rlo, rhi, dlo, dhi):
 
 
 @jit(inline="always")
+def _hermite_value(s, f0, f1, m0, m1):
+    """The cubic Hermite interpolant on [0, 1] (values f0, f1, scaled slopes m0, m1) at s."""
+    s2 = s * s
+    s3 = s2 * s
+    return (2.0 * s3 - 3.0 * s2 + 1.0) * f0 + (s3 - 2.0 * s2 + s) * m0 + (3.0 * s2 - 2.0 * s3) * f1 + (s3 - s2) * m1
+
+
+@jit(inline="always")
 def _hermite_start(lo, hi, rlo, rhi, dlo, dhi):
     """Start for ``_newton``: a root of the cubic Hermite interpolant of the end values
     ``rlo``, ``rhi`` (opposite signs) and slopes ``dlo``, ``dhi``, by three safeguarded
@@ -148,8 +156,7 @@ def _hermite_start(lo, hi, rlo, rhi, dlo, dhi):
     s = rlo / (rlo - rhi)
     for _ in range(3):
         s2 = s * s
-        s3 = s2 * s
-        p = (2.0 * s3 - 3.0 * s2 + 1.0) * rlo + (s3 - 2.0 * s2 + s) * m0 + (3.0 * s2 - 2.0 * s3) * rhi + (s3 - s2) * m1
+        p = _hermite_value(s, rlo, rhi, m0, m1)
         dp = 6.0 * (s2 - s) * (rlo - rhi) + (3.0 * s2 - 4.0 * s + 1.0) * m0 + (3.0 * s2 - 2.0 * s) * m1
         if (p < 0.0) == neg_a:
             a = s
@@ -377,14 +384,6 @@ def circle_frame_coefficients(x1, y1, c1, s1, a1, b1, x2, y2, c2, s2, a2, b2):
     scale = abs(A) + abs(B) + abs(C) + abs(D) + 0.5 * (m11 + m22) + t1 + abs(t2) + t3 + 1.0
     err = 32.0 * _EPS * scale
     return A, B, C, D, E, err, qx, qy
-
-
-@jit(inline="always")
-def _hermite_value(s, f0, f1, m0, m1):
-    """The cubic Hermite interpolant on [0, 1] (values f0, f1, scaled slopes m0, m1) at s."""
-    s2 = s * s
-    s3 = s2 * s
-    return (2.0 * s3 - 3.0 * s2 + 1.0) * f0 + (s3 - 2.0 * s2 + s) * m0 + (3.0 * s2 - 2.0 * s3) * f1 + (s3 - s2) * m1
 
 
 @jit(inline="always")
