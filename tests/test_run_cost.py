@@ -2,7 +2,8 @@
 
 import math
 
-from proliferate.run_cost import benchmark_seconds, previous_cost, scene_costs, scheduling_priority
+from proliferate.run_cost import (benchmark_seconds, previous_cost, read_prior, scene_costs, scheduling_priority,
+                                   write_prior)
 
 HEADER = "s\th:m:s\tmax_rss\tmax_vms\tmax_uss\tmax_pss\tio_in\tio_out\tmean_load\tcpu_time\n"
 
@@ -46,3 +47,38 @@ def test_a_scene_never_run_is_scheduled_as_the_dearest_known(tmp_path):
     assert scheduling_priority(costs, "rod", "disk", "1") == 150.0  # known: its own cost
     assert scheduling_priority(costs, "ellipse", "disk", "0.5") == 800.0  # unknown: may be the longest
     assert scheduling_priority(scene_costs(str(tmp_path / "fresh")), "rod", "disk", "1") == 0.0
+
+
+def test_a_fresh_clone_schedules_by_the_prior_and_interpolates_other_aspects(tmp_path):
+    prior = {"rod_channel_ad0.5": 1000.0, "rod_channel_ad2": 100.0, "rod_channel_ad4": 400.0, "ellipse_disk_ad1": 700.0}
+    fresh = scene_costs(str(tmp_path / "fresh"))
+    assert scheduling_priority(fresh, "rod", "channel", "2", prior) == 100.0  # listed
+    # a_d 1 lies halfway between 0.5 and 2 in log a_d: the geometric mean of their costs
+    assert math.isclose(scheduling_priority(fresh, "rod", "channel", "1", prior), math.sqrt(1000.0 * 100.0))
+    assert math.isclose(scheduling_priority(fresh, "rod", "channel", "8", prior), 400.0)  # beyond: the nearest a_d's (exp of its log)
+    assert scheduling_priority(fresh, "rod", "disk", "1", prior) == 1000.0  # no such scene: the dearest
+    assert scheduling_priority(fresh, "rod", "disk", "1", {}) == 0.0
+
+
+def test_benchmarks_of_this_directory_outrank_the_prior(tmp_path):
+    _bench(tmp_path / "rod_channel_ad2_seed0.tsv", 60.0, 50.0)
+    prior = {"rod_channel_ad2": 100.0, "rod_channel_ad4": 400.0}
+    costs = scene_costs(str(tmp_path))
+    assert scheduling_priority(costs, "rod", "channel", "2", prior) == 50.0
+    assert scheduling_priority(costs, "rod", "channel", "4", prior) == 50.0  # unknown here: the dearest here
+
+
+def test_the_prior_file_round_trips_and_the_shipped_one_covers_the_default_grid(tmp_path):
+    import os
+    import yaml
+    costs = {"ellipse_disk_ad0.5": 921.4, "rod_channel_ad1": 298.0}
+    write_prior(costs, tmp_path / "p.tsv", "a test")
+    assert read_prior(tmp_path / "p.tsv") == {"ellipse_disk_ad0.5": 921.0, "rod_channel_ad1": 298.0}
+    assert read_prior(tmp_path / "none.tsv") == {}
+    root = os.path.join(os.path.dirname(__file__), "..")
+    shipped = read_prior(os.path.join(root, "workflow", "cost_prior.tsv"))
+    grid = yaml.safe_load(open(os.path.join(root, "config", "config.yaml")))["grid"]
+    for shape in grid["shape"]:
+        for geometry in grid["geometry"]:
+            for aspect in grid["aspect"]:
+                assert f"{shape}_{geometry}_ad{aspect:g}" in shipped

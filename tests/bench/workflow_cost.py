@@ -16,6 +16,10 @@ Run: python tests/bench/workflow_cost.py BENCHMARKS_DIR [label] > docs/default_r
      python tests/bench/workflow_cost.py BENCHMARKS_DIR --tail 12 --logs LOGS_DIR/simulate
      python tests/bench/workflow_cost.py BENCHMARKS_DIR --project 0.5,0.75,1,1.25,1.5,2,3,4 3 [--wall S] [--cores 2]
      python tests/bench/workflow_cost.py BENCHMARKS_DIR --against OLD_BENCHMARKS_DIR
+     python tests/bench/workflow_cost.py BENCHMARKS_DIR --write-prior workflow/cost_prior.tsv --source "WHICH RUN"
+
+With ``--write-prior``: each scene's simulation CPU seconds as the fresh clone's
+scheduling order (``proliferate.run_cost.read_prior``).
 
 With ``--against``: each simulation's CPU time against the same run's in another
 workflow run (session 18: the new ellipse root search, against session 16's
@@ -30,7 +34,7 @@ import re
 import sys
 
 import numpy as np
-from proliferate.run_cost import benchmark_seconds  # onset_check.py and overlap_table.py import it from here
+from proliferate.run_cost import benchmark_seconds, loglog_cost, scene_costs, write_prior  # onset_check.py and overlap_table.py import benchmark_seconds from here
 
 
 def main(root, label=""):
@@ -75,7 +79,7 @@ def interpolated_cost(measured, a_d):
     aspects = sorted(measured)
     if not aspects[0] <= a_d <= aspects[-1]:
         raise SystemExit(f"a_d = {a_d:g} is outside the measured a_d {aspects[0]:g}-{aspects[-1]:g}: not extrapolated")
-    return float(np.exp(np.interp(np.log(a_d), np.log(aspects), np.log([measured[a] for a in aspects]))))
+    return loglog_cost(measured, a_d)
 
 
 def project(root, aspects, seeds, cores=2, wall=None):
@@ -165,7 +169,14 @@ def against(root, before):
 
 
 if __name__ == "__main__":
-    if "--against" in sys.argv:
+    if "--write-prior" in sys.argv:
+        ap = argparse.ArgumentParser()
+        ap.add_argument("root")
+        ap.add_argument("--write-prior", required=True, metavar="FILE", help="e.g. workflow/cost_prior.tsv")
+        ap.add_argument("--source", required=True, help="which run the benchmarks are from (written into the file)")
+        a = ap.parse_args()
+        write_prior(scene_costs(os.path.join(a.root, "simulate")), a.write_prior, a.source)
+    elif "--against" in sys.argv:
         ap = argparse.ArgumentParser()
         ap.add_argument("root")
         ap.add_argument("--against", required=True, help="the benchmark folder of the run to compare with")

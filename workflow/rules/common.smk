@@ -4,7 +4,7 @@ import sys
 
 from snakemake.utils import validate as validate_schema
 
-from proliferate.run_cost import scene_costs, scheduling_priority
+from proliferate.run_cost import read_prior, scene_costs, scheduling_priority
 from proliferate.config import PARAMETERS, RUNTIME_KEYS, ConfigError, keys_of_other_kinds, validate as validate_simulation
 from proliferate.speed_accuracy import settings as speed_accuracy_settings
 
@@ -190,12 +190,14 @@ def simulation_priority(wildcards):
     """Start the dearest simulations first, so that the cores do not wait on one long run
     at the end: a run's priority is what its scene (any seed) cost before in this working
     directory, a scene never run counts as the dearest (snakemake runs higher priorities
-    first); 0 everywhere in a fresh clone, which then keeps snakemake's own order."""
-    return scheduling_priority(PREVIOUS_COSTS, wildcards.shape, wildcards.geometry, wildcards.aspect)
+    first); in a fresh clone, without benchmark files, what the scene cost in a measured
+    reproduction (workflow/cost_prior.tsv, other a_d interpolated between its scenes)."""
+    return scheduling_priority(PREVIOUS_COSTS, wildcards.shape, wildcards.geometry, wildcards.aspect, PRIOR_COSTS)
 
 
 # read once when the workflow loads, not once per job (a paper-scale grid has 300 runs)
 PREVIOUS_COSTS = scene_costs(os.path.join("benchmarks", "simulate"))
+PRIOR_COSTS = read_prior(os.path.join(workflow.basedir, "workflow", "cost_prior.tsv"))
 
 
 def run_config(wildcards):
