@@ -43,6 +43,13 @@ def jit(*args, calls_parallel=False, **kwargs):
     return numba.njit(*args, **kwargs)
 
 
+def serial_twin(kernel):
+    """A cached serial copy of a parallel kernel: its Python function compiled without
+    ``parallel`` (``prange`` runs as ``range``), for callers that would otherwise compile
+    the parallel one in every short process (``engine.serial``)."""
+    return jit()(kernel.py_func)
+
+
 def thread_count(threads):
     """The numba threads a ``threads`` config value asks for (0: every core numba
     may use), capped at ``NUMBA_NUM_THREADS``."""

@@ -11,7 +11,8 @@ minimum image across a periodic side), and the fit
 import numpy as np
 from scipy.optimize import brentq, least_squares
 
-from ..engine.neighbours import candidate_pairs, point_grid
+from ..engine.neighbours import point_grid
+from ..engine.serial import candidate_pairs
 
 PHI_MAX = np.pi / 2 - 1e-9  # mu = cos(phi) > 0: an undamped oscillation is outside the model
 

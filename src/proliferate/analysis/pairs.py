@@ -7,10 +7,10 @@ relative angle ``|phi_i - phi_j|`` is folded onto [0, 90] degrees (nematic symme
 
 import numpy as np
 
-from ..engine import dynamics as D
+from ..engine import serial
 from ..config import validate
 from ..engine.model import build, new_work
-from ..engine.neighbours import candidate_pairs, point_grid
+from ..engine.neighbours import point_grid
 from ..shapes import PAIR_NONE, growth_progress
 from ..shapes import rod as rod_shape
 
@@ -37,12 +37,12 @@ def frame_contacts(x, y, theta, length, shape, a_d, period_x=None):
     m = contact_model(shape, a_d)
     g = growth_progress(length, a_d, m.width)
     w = new_work(n)
-    D.particle_bodies(n, m, g, theta, w)
+    serial.particle_bodies(n, m, g, theta, w)
     xs, x0, y0, cell, nx, ny, period = point_grid(x, y, 2 * w.rb.max(), period_x)
     if period and nx < 3:
         raise ValueError("channel too narrow for the cell lists")
-    first, pj, pdx = candidate_pairs(n, xs, y, w.rb, x0, y0, cell, nx, ny, period)
-    out, kind, measure = D.pair_forces(n, m, xs, y, w, first, pj, pdx)
+    first, pj, pdx = serial.candidate_pairs(n, xs, y, w.rb, x0, y0, cell, nx, ny, period)
+    out, kind, measure = serial.pair_forces(n, m, xs, y, w, first, pj, pdx)
     pi = np.repeat(np.arange(n), np.diff(first))
     keep = kind != PAIR_NONE
     i = pi[keep]

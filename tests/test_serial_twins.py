@@ -1,0 +1,60 @@
+"""engine.serial: the analysis's serial, cached twins of the engine's parallel kernels give
+the parallel kernels' results to the bit, and are cached (the point of having them)."""
+
+import numpy as np
+import pytest
+
+from proliferate.analysis.pairs import contact_model
+from proliferate.engine import dynamics as D
+from proliferate.engine import neighbours as N
+from proliferate.engine import serial
+from proliferate.engine.model import new_work
+from proliferate.engine.neighbours import point_grid
+from proliferate.shapes import PAIR_NONE, growth_progress
+
+
+def _dense_frame(shape, a_d, n=300, seed=4):
+    """Random poses at a packing that makes most candidate pairs touch."""
+    rng = np.random.default_rng(seed)
+    side = np.sqrt(n * 0.9 * a_d)
+    x = rng.uniform(-side / 2, side / 2, n)
+    y = rng.uniform(-side / 2, side / 2, n)
+    theta = rng.uniform(0, np.pi, n)
+    length = a_d * rng.uniform(0.55, 1.0, n)
+    return x, y, theta, length
+
+
+@pytest.mark.parametrize("shape,a_d", [("rod", 0.5), ("rod", 4.0), ("ellipse", 0.5), ("ellipse", 2.0)])
+def test_the_serial_twins_give_the_parallel_kernels_results_to_the_bit(shape, a_d):
+    x, y, theta, length = _dense_frame(shape, a_d)
+    m = contact_model(shape, a_d)
+    n = len(x)
+    g = growth_progress(length, a_d, m.width)
+    w_par, w_ser = new_work(n), new_work(n)
+    D.particle_bodies(n, m, g, theta, w_par)
+    serial.particle_bodies(n, m, g, theta, w_ser)
+    for name in ("L", "c", "s", "hx", "hy", "rb", "mut", "mur"):
+        assert np.array_equal(getattr(w_par, name)[:n], getattr(w_ser, name)[:n]), name
+    xs, x0, y0, cell, nx, ny, period = point_grid(x, y, 2 * w_par.rb.max(), None)
+    par = N.candidate_pairs(n, xs, y, w_par.rb, x0, y0, cell, nx, ny, period)
+    ser = serial.candidate_pairs(n, xs, y, w_ser.rb, x0, y0, cell, nx, ny, period)
+    for a, b in zip(par, ser):
+        assert np.array_equal(a, b)
+    first, pj, pdx = par
+    out_p, kind_p, meas_p = D.pair_forces(n, m, xs, y, w_par, first, pj, pdx)
+    out_s, kind_s, meas_s = serial.pair_forces(n, m, xs, y, w_ser, first, pj, pdx)
+    assert (kind_p != PAIR_NONE).sum() > n  # a dense frame: the comparison covers many contacts
+    assert np.array_equal(kind_p, kind_s)
+    assert np.array_equal(out_p, out_s) and np.array_equal(meas_p, meas_s)
+
+
+def test_the_twins_are_cached_and_the_parallel_kernels_are_not():
+    from proliferate._numba import CACHE
+    if not CACHE:
+        pytest.skip("caching turned off (PROLIFERATE_NUMBA_CACHE=0)")
+    for twin in (serial.candidate_pairs, serial._pair_kernel, serial._bodies_kernel):
+        assert twin.targetoptions.get("parallel", False) is False
+        assert twin._cache.__class__.__name__ != "NullCache"
+    for kernel in (N.candidate_pairs, D._pair_kernel, D._bodies_kernel):
+        assert kernel.targetoptions.get("parallel") is True
+        assert kernel._cache.__class__.__name__ == "NullCache"
