@@ -63,13 +63,16 @@ def test_the_engine_runs_on_the_configured_threads_and_restores_the_callers(monk
     from proliferate.engine import engine as engine_module
 
     seen = []
-    kernel = engine_module.D.advance
 
-    def recording(*args):
-        seen.append(numba.get_num_threads())
-        return kernel(*args)
+    def recording(kernels, kernel):
+        def record(*args):
+            seen.append((kernels, numba.get_num_threads()))
+            return kernel(*args)
+        return record
 
-    monkeypatch.setattr(engine_module.D, "advance", recording)
+    # one thread runs the serial twins (cached, engine.serial), more the parallel kernels
+    for kernels in (engine_module.D, engine_module.serial):
+        monkeypatch.setattr(kernels, "advance", recording(kernels, kernels.advance))
     cap = numba.config.NUMBA_NUM_THREADS
     other = 1 if min(threads, cap) != 1 else cap  # the caller's count, different where the machine allows
     numba.set_num_threads(other)
@@ -77,7 +80,8 @@ def test_the_engine_runs_on_the_configured_threads_and_restores_the_callers(monk
         eng = Engine(dict(SMALL, threads=threads))
         st = initial_state(eng.cfg)
         eng.advance(st, 0.05)
-        assert seen and set(seen) == {min(threads, cap)}
+        expected = engine_module.serial if min(threads, cap) == 1 else engine_module.D
+        assert seen and set(seen) == {(expected, min(threads, cap))}
         assert numba.get_num_threads() == other
     finally:
         numba.set_num_threads(cap)
