@@ -15,7 +15,7 @@ simulated time T (what a shorter ``t_end`` would save).
 Run: python tests/bench/workflow_cost.py BENCHMARKS_DIR [label] > docs/default_run_cost.md
      python tests/bench/workflow_cost.py BENCHMARKS_DIR --tail 12 --logs LOGS_DIR/simulate
      python tests/bench/workflow_cost.py BENCHMARKS_DIR --project 0.5,0.75,1,1.25,1.5,2,3,4 3 [--wall S] [--cores 2]
-     python tests/bench/workflow_cost.py BENCHMARKS_DIR --against OLD_BENCHMARKS_DIR
+     python tests/bench/workflow_cost.py BENCHMARKS_DIR --against OLD_BENCHMARKS_DIR   (or a cost prior .tsv)
      python tests/bench/workflow_cost.py BENCHMARKS_DIR --write-prior workflow/cost_prior.tsv --source "WHICH RUN"
 
 With ``--write-prior``: each scene's simulation CPU seconds as the fresh clone's
@@ -34,7 +34,7 @@ import re
 import sys
 
 import numpy as np
-from proliferate.run_cost import benchmark_seconds, loglog_cost, scene_costs, write_prior  # onset_check.py and overlap_table.py import benchmark_seconds from here
+from proliferate.run_cost import benchmark_seconds, loglog_cost, read_prior, scene_costs, write_prior  # onset_check.py and overlap_table.py import benchmark_seconds from here
 
 
 def main(root, label=""):
@@ -154,12 +154,21 @@ def against(root, before):
     print("| run | before [s] | after [s] | before / after |")
     print("|---|---|---|---|")
     sums = collections.defaultdict(lambda: [0.0, 0.0])
+    # ``before`` a benchmark folder, or a cost prior (its scenes' CPU seconds, seed 0's runs)
+    prior = read_prior(before) if os.path.isfile(before) else None
     for path in sorted(glob.glob(os.path.join(root, "simulate", "*.tsv"))):
         name = os.path.basename(path)[:-4]
-        old = os.path.join(before, "simulate", name + ".tsv")
-        if not os.path.exists(old):
-            continue
-        b, a = benchmark_seconds(old)[1], benchmark_seconds(path)[1]
+        if prior is not None:
+            scene, seed = name.rsplit("_seed", 1)
+            if seed != "0" or scene not in prior:
+                continue
+            b = prior[scene]
+        else:
+            old = os.path.join(before, "simulate", name + ".tsv")
+            if not os.path.exists(old):
+                continue
+            b = benchmark_seconds(old)[1]
+        a = benchmark_seconds(path)[1]
         sums[name.split("_")[0]][0] += b
         sums[name.split("_")[0]][1] += a
         print(f"| {name} | {b:.0f} | {a:.0f} | {b / a:.2f} |")
@@ -179,7 +188,8 @@ if __name__ == "__main__":
     elif "--against" in sys.argv:
         ap = argparse.ArgumentParser()
         ap.add_argument("root")
-        ap.add_argument("--against", required=True, help="the benchmark folder of the run to compare with")
+        ap.add_argument("--against", required=True,
+                        help="the benchmark folder of the run to compare with, or a cost prior (workflow/cost_prior.tsv)")
         a = ap.parse_args()
         against(a.root, a.against)
     elif "--tail" in sys.argv:
