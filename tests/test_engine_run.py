@@ -63,16 +63,13 @@ def test_the_engine_runs_on_the_configured_threads_and_restores_the_callers(monk
     from proliferate.engine import engine as engine_module
 
     seen = []
+    kernel = engine_module.D.advance
 
-    def recording(kernels, kernel):
-        def record(*args):
-            seen.append((kernels, numba.get_num_threads()))
-            return kernel(*args)
-        return record
+    def recording(*args):
+        seen.append(numba.get_num_threads())
+        return kernel(*args)
 
-    # one thread runs the serial twins (cached, engine.serial), more the parallel kernels
-    for kernels in (engine_module.D, engine_module.serial):
-        monkeypatch.setattr(kernels, "advance", recording(kernels, kernels.advance))
+    monkeypatch.setattr(engine_module.D, "advance", recording)
     cap = numba.config.NUMBA_NUM_THREADS
     other = 1 if min(threads, cap) != 1 else cap  # the caller's count, different where the machine allows
     numba.set_num_threads(other)
@@ -80,8 +77,7 @@ def test_the_engine_runs_on_the_configured_threads_and_restores_the_callers(monk
         eng = Engine(dict(SMALL, threads=threads))
         st = initial_state(eng.cfg)
         eng.advance(st, 0.05)
-        expected = engine_module.serial if min(threads, cap) == 1 else engine_module.D
-        assert seen and set(seen) == {(expected, min(threads, cap))}
+        assert seen and set(seen) == {min(threads, cap)}
         assert numba.get_num_threads() == other
     finally:
         numba.set_num_threads(cap)

@@ -1,7 +1,5 @@
-"""engine.serial: the serial, cached twins of the engine's parallel kernels (one-thread runs
-and the analysis) give the parallel kernels' results to the bit, and are cached (the point
-of having them).  Whole trajectories: test_engine_run.py's thread-count test and the
-fingerprints of tests/hash_trajectories.py."""
+"""engine.serial: the analysis's serial, cached twins of the engine's parallel kernels give
+the parallel kernels' results to the bit, and are cached (the point of having them)."""
 
 import numpy as np
 import pytest
@@ -54,21 +52,9 @@ def test_the_twins_are_cached_and_the_parallel_kernels_are_not():
     from proliferate._numba import CACHE
     if not CACHE:
         pytest.skip("caching turned off (PROLIFERATE_NUMBA_CACHE=0)")
-    for twin in (serial.candidate_pairs, serial._pair_kernel, serial._bodies_kernel, serial.advance):
+    for twin in (serial.candidate_pairs, serial._pair_kernel, serial._bodies_kernel):
         assert twin.targetoptions.get("parallel", False) is False
         assert twin._cache.__class__.__name__ != "NullCache"
     for kernel in (N.candidate_pairs, D._pair_kernel, D._bodies_kernel):
         assert kernel.targetoptions.get("parallel") is True
-    for kernel in (N.candidate_pairs, D._pair_kernel, D._bodies_kernel, D.advance):
         assert kernel._cache.__class__.__name__ == "NullCache"
-
-
-def test_a_twin_calls_twins_not_the_parallel_kernels():
-    """The twins' globals: advance's velocities is the twin, whose candidate search and
-    pair kernel are twins too (else the serial engine would compile, uncached, the
-    parallel ones inside it)."""
-    g = serial.advance.py_func.__globals__
-    assert g["velocities"] is serial._KERNELS["velocities"]
-    assert g["candidate_pairs"] is serial.candidate_pairs
-    assert g["_pair_kernel"] is serial._pair_kernel
-    assert D.advance.py_func.__globals__["velocities"] is D.velocities  # the module itself untouched

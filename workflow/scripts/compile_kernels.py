@@ -1,7 +1,7 @@
 """Thin adapter: a few steps of each shape, and the analysis's contact search on their
-last frame, so every cached kernel (the engine's serial ones and the analysis's serial
-twins of the parallel ones, engine/serial.py) is in the numba cache before jobs run side
-by side."""
+last frame, so every cached kernel (the engine's contact and shape kernels and the
+analysis's serial twins of the parallel ones, engine/serial.py) is in the numba cache
+before jobs run side by side."""
 import logging
 import os
 import tempfile

@@ -420,7 +420,7 @@ def _sample_d2f(k, A, B, C, D):
     return -C * _COS[k] - D * _SIN[k] - 4.0 * A * _COS2[k] - 4.0 * B * _SIN2[k]
 
 
-@jit()
+@jit(inline="always")  # inlined into shapes.ellipse.pair: forces.ellipse_pair_force says why
 def circle_frame_roots(A, B, C, D, E, err, roots, entering, pose):
     """Roots of f on [0, 2pi), sorted, into ``roots``; ``entering[k]`` is True where the
     outline of ellipse 1 enters ellipse 2 (f turns negative).  Returns the count (0, 2, 4)
@@ -560,7 +560,7 @@ def separated(x1, y1, c1, s1, a1, b1, x2, y2, c2, s2, a2, b2):
             or _separates(wx, wy, c2, s2, c1, s1, a1, b1, c2, s2, a2, b2))
 
 
-@jit()
+@jit(inline="always")  # inlined into shapes.ellipse.pair: forces.ellipse_pair_force says why
 def ellipse_pair_geometry(x1, y1, c1, s1, a1, b1, x2, y2, c2, s2, a2, b2, roots, entering):
     """Classify the pair and find the intersection angles on ellipse 1.
 

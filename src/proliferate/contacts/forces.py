@@ -73,7 +73,13 @@ def rod_pair_force(x1, y1, c1, s1, hx1, hy1, rc1, x2, y2, c2, s2, hx2, hy2, rc2,
     return fx, fy, tau1, tau2, cx, cy, h
 
 
-@jit()
+# The ellipse chain (this, solved_ellipse_pair_force, _ellipse_pair_force,
+# ellipse.ellipse_pair_geometry, ellipse.circle_frame_roots) is inlined into one cached
+# function, shapes.ellipse.pair: a call of each, passing the scratch arrays, made the pair
+# kernel 1.3x dearer (618 against 477 us on a 482-ellipse frame, session 19; the results
+# are the same to the bit).  shapes.ellipse.pair stays a call: inlined into the parallel
+# pair kernel, which is never cached, it would be compiled in every process (57 s, not 17).
+@jit(inline="always")
 def ellipse_pair_force(x1, y1, c1, s1, a1, b1, x2, y2, c2, s2, a2, b2, stiffness, roots, entering):
     """Chord-law repulsion between two ellipses; ``roots``/``entering`` are scratch (6,).
 
@@ -91,7 +97,7 @@ def ellipse_pair_force(x1, y1, c1, s1, a1, b1, x2, y2, c2, s2, a2, b2, stiffness
     return solved_ellipse_pair_force(x1, y1, c1, s1, a1, b1, x2, y2, c2, s2, a2, b2, stiffness, roots, entering)
 
 
-@jit()
+@jit(inline="always")
 def solved_ellipse_pair_force(x1, y1, c1, s1, a1, b1, x2, y2, c2, s2, a2, b2, stiffness, roots, entering):
     """:func:`ellipse_pair_force` by the root search alone, for every pair (the
     reference the separating-axis shortcut is tested and benchmarked against)."""
@@ -103,7 +109,7 @@ def solved_ellipse_pair_force(x1, y1, c1, s1, a1, b1, x2, y2, c2, s2, a2, b2, st
     return -fx, -fy, t1, t2, cx, cy, m, swapped_kind(kind), n
 
 
-@jit()
+@jit(inline="always")
 def _ellipse_pair_force(x1, y1, c1, s1, a1, b1, x2, y2, c2, s2, a2, b2, stiffness, roots, entering):
     """The chord law, solved in the circle frame of ellipse 1."""
     kind, n, A, B, C, D, E = ellipse_pair_geometry(

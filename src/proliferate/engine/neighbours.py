@@ -125,7 +125,7 @@ def nearest_image_overlap(xi, yi, ri, xj, yj, rj, period):
     return dx * dx + dy * dy < r * r, shift
 
 
-@jit()
+@jit(inline="always")  # inlined: the parallel cell list 23 instead of 30 us on a 429-rod frame (session 19)
 def candidates_of(i, x, y, rb, start, items, slot, idx, nx, ny, period, out_j, out_dx, width):
     """Partners of ``i`` in its half stencil whose bounding circles overlap i's.
 
