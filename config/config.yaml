@@ -1,5 +1,5 @@
-# Default reproduction: laptop scale (2 cores: 62 to 82 minutes on this project's machines, 77 with session 18's faster ellipses;
-# docs/default_run_cost.md). See README.md.
+# Default reproduction: laptop scale, 2 cores: 23 minutes on session 19's machine (62 to 82 on the
+# earlier, about 2.5x slower machines, at earlier code; docs/default_run_cost.md). See README.md.
 grid:
   shape: [rod, ellipse]
   aspect: [0.5, 1.0, 2.0, 4.0]

@@ -53,6 +53,23 @@ def test_the_runs_whose_scene_cost_most_before_start_first(tmp_path):
     assert all("priority: 1203.7" in j for j in sims if j not in cheap)  # known, or never run: the dearest
 
 
+def test_a_fresh_clone_starts_the_runs_the_cost_prior_names_dearest_first(tmp_path):
+    """Without benchmark files, rule simulate's priority is workflow/cost_prior.tsv's
+    CPU seconds for the scene (session 18's fresh clone, without it, started its two
+    dearest runs 12th and 13th of 16)."""
+    from proliferate.run_cost import read_prior
+    wd = _copy_workflow(tmp_path)
+    prior = read_prior(os.path.join(wd, "workflow", "cost_prior.tsv"))
+    r = _dry(wd)
+    assert r.returncode == 0, r.stderr
+    sims = [j for j in r.stdout.split("\n\n") if "rule simulate:" in j]
+    assert len(sims) == 16
+    for job in sims:
+        scene = job.split("results/runs/")[1].split("_seed")[0]
+        assert f"priority: {prior[scene]}" in job, scene
+    assert len({prior[j.split("results/runs/")[1].split("_seed")[0]] for j in sims}) > 8  # an order, not a tie
+
+
 def test_dry_run_of_the_default_config_plans_every_run(workdir):
     r = _dry(workdir)
     assert r.returncode == 0, r.stderr
