@@ -66,9 +66,14 @@ def _run_ellipses(x, y, c, s, a, b, stiffness, shortcut=True):
     n = x.shape[1]
     touching = 0
     for k in range(n):
-        args = (x[0, k], y[0, k], c[0, k], s[0, k], a[0, k], b[0, k],
-                x[1, k], y[1, k], c[1, k], s[1, k], a[1, k], b[1, k], stiffness, roots, entering)
-        out = ellipse_pair_force(*args) if shortcut else solved_ellipse_pair_force(*args)
+        # the arguments written out: the kernels are inlined, and numba cannot inline a *args call
+        if shortcut:
+            out = ellipse_pair_force(x[0, k], y[0, k], c[0, k], s[0, k], a[0, k], b[0, k],
+                                     x[1, k], y[1, k], c[1, k], s[1, k], a[1, k], b[1, k], stiffness, roots, entering)
+        else:
+            out = solved_ellipse_pair_force(x[0, k], y[0, k], c[0, k], s[0, k], a[0, k], b[0, k],
+                                            x[1, k], y[1, k], c[1, k], s[1, k], a[1, k], b[1, k], stiffness, roots,
+                                            entering)
         acc += out[0] + out[2]
         touching += out[7] != 0
     return acc, touching
