@@ -2,7 +2,7 @@
 # earlier, about 2.5x slower machines, at earlier code; docs/default_run_cost.md). See README.md.
 grid:
   shape: [rod, ellipse]
-  aspect: [0.5, 1.0, 2.0, 4.0]
+  aspect: [0.5, 0.75, 1.0, 1.25, 1.5, 2.0, 3.0, 4.0]  # both sides of 4/3 (issue 11)
   geometry: [channel, disk]
   seeds: [0]
 # Any key of `proliferate params` (defaults apply to the rest).

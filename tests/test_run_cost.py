@@ -81,4 +81,4 @@ def test_the_prior_file_round_trips_and_the_shipped_one_covers_the_default_grid(
     for shape in grid["shape"]:
         for geometry in grid["geometry"]:
             for aspect in grid["aspect"]:
-                assert f"{shape}_{geometry}_ad{aspect:g}" in shipped
+                assert f"{shape}_{geometry}_ad{aspect:g}" in shipped  # measured, not interpolated

@@ -57,32 +57,35 @@ def test_a_fresh_clone_starts_the_runs_the_cost_prior_names_dearest_first(tmp_pa
     """Without benchmark files, rule simulate's priority is workflow/cost_prior.tsv's
     CPU seconds for the scene (session 18's fresh clone, without it, started its two
     dearest runs 12th and 13th of 16)."""
-    from proliferate.run_cost import read_prior
+    from proliferate.run_cost import estimated_cost, read_prior
     wd = _copy_workflow(tmp_path)
     prior = read_prior(os.path.join(wd, "workflow", "cost_prior.tsv"))
     r = _dry(wd)
     assert r.returncode == 0, r.stderr
     sims = [j for j in r.stdout.split("\n\n") if "rule simulate:" in j]
-    assert len(sims) == 16
+    assert len(sims) == 32
+    seconds = set()
     for job in sims:
-        scene = job.split("results/runs/")[1].split("_seed")[0]
-        assert f"priority: {prior[scene]}" in job, scene
-    assert len({prior[j.split("results/runs/")[1].split("_seed")[0]] for j in sims}) > 8  # an order, not a tie
+        shape, geometry, aspect = job.split("results/runs/")[1].split("_seed")[0].split("_")
+        expected = estimated_cost(prior, shape, geometry, aspect[2:])
+        assert f"priority: {expected}" in job, (shape, geometry, aspect)
+        seconds.add(expected)
+    assert len(seconds) > 16  # an order, not a tie
 
 
 def test_dry_run_of_the_default_config_plans_every_run(workdir):
     r = _dry(workdir)
     assert r.returncode == 0, r.stderr
     jobs = _jobs(r.stdout)
-    assert jobs["simulate"] == 2 * 4 * 2 * 1 and jobs["compile_kernels"] == 1
-    assert jobs["channel_statistics"] == 2 * 4 and jobs["aggregate_channel"] == 1
+    assert jobs["simulate"] == 2 * 8 * 2 * 1 and jobs["compile_kernels"] == 1
+    assert jobs["channel_statistics"] == 2 * 8 and jobs["aggregate_channel"] == 1
     assert jobs["fig2_channel_order_stress"] == 1
-    assert jobs["disk_statistics"] == 2 * 4 and jobs["aggregate_disk"] == 1 and jobs["fig3_disk_statistics"] == 1
+    assert jobs["disk_statistics"] == 2 * 8 and jobs["aggregate_disk"] == 1 and jobs["fig3_disk_statistics"] == 1
     assert jobs["aggregate_snapshots"] == 1 and jobs["fig1_channel_snapshots"] == 1
-    assert jobs["packing_statistics"] == 16 and jobs["aggregate_packing"] == 1 and jobs["fig4_packing"] == 1
-    assert jobs["local_velocity_statistics"] == 16 and jobs["aggregate_local_velocity"] == 1
+    assert jobs["packing_statistics"] == 32 and jobs["aggregate_packing"] == 1 and jobs["fig4_packing"] == 1
+    assert jobs["local_velocity_statistics"] == 32 and jobs["aggregate_local_velocity"] == 1
     assert jobs["fig5_local_velocity"] == 1
-    assert jobs["overlap_statistics"] == 16 and jobs["aggregate_overlap"] == 1 and jobs["diag_overlap"] == 1
+    assert jobs["overlap_statistics"] == 32 and jobs["aggregate_overlap"] == 1 and jobs["diag_overlap"] == 1
     assert jobs["animation"] == 2  # one channel run, one disk run
 
 
