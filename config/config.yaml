@@ -1,5 +1,5 @@
-# Default reproduction: laptop scale, 2 cores: 23 minutes on session 19's machine (62 to 82 on the
-# earlier, about 2.5x slower machines, at earlier code; docs/default_run_cost.md). See README.md.
+# Default reproduction: laptop scale, 2 cores: 38 minutes on session 19's machine (the 4-a_d grid of
+# before: 23 there, 62 to 82 on earlier, about 2.5x slower machines; docs/default_run_cost.md). See README.md.
 grid:
   shape: [rod, ellipse]
   aspect: [0.5, 0.75, 1.0, 1.25, 1.5, 2.0, 3.0, 4.0]  # both sides of 4/3 (issue 11)
