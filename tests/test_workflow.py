@@ -49,7 +49,7 @@ def test_the_runs_whose_scene_cost_most_before_start_first(tmp_path):
     assert r.returncode == 0, r.stderr
     sims = [j for j in r.stdout.split("\n\n") if "rule simulate:" in j]
     cheap = [j for j in sims if "rod_disk_ad2_seed" in j]
-    assert len(sims) == 48 and len(cheap) == 3 and all("priority: 73.46" in j for j in cheap)
+    assert len(sims) == 2 * 8 * 2 * 3 and len(cheap) == 3 and all("priority: 73.46" in j for j in cheap)
     assert all("priority: 1203.7" in j for j in sims if j not in cheap)  # known, or never run: the dearest
 
 
