@@ -4,8 +4,9 @@ dearest runs first with it (rule ``simulate``'s priority), and
 
 A fresh clone has no benchmark files; it schedules by ``workflow/cost_prior.tsv``
 instead: what each default scene cost in a measured reproduction (written by
-``workflow_cost.py --write-prior``).  Only the order matters there, and on any machine
-the dearest scenes (oblate, prolate at a_d 4) stay the dearest."""
+``workflow_cost.py --write-prior``).  Only the order matters there; between session 18's
+machine and session 19's the runs' costs changed by 2.1x to 4.1x, so the order carries
+over roughly, not exactly (docs/default_run_cost.md)."""
 
 import csv
 import glob
