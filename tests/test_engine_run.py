@@ -23,17 +23,24 @@ def _cli(*args, **kw):
     return subprocess.run([sys.executable, "-m", "proliferate.cli", *args], capture_output=True, text=True, **kw)
 
 
-def test_same_seed_same_bytes_and_thread_count_does_not_matter(tmp_path):
+@pytest.mark.parametrize("shape", ["rod", "ellipse"])
+def test_same_seed_same_bytes_and_thread_count_does_not_matter(tmp_path, shape):
+    """One thread runs the serial engine (engine.serial), two the parallel kernels: the
+    same bytes either way."""
+    import numba
+    small = dict(SMALL, shape=shape)
     a, b, c = (str(tmp_path / f"{k}.nc") for k in "abc")
-    Run(dict(SMALL, threads=1), a).run()
-    Run(dict(SMALL, threads=1), b).run()
-    Run(dict(SMALL, threads=2), c).run()
+    Run(dict(small, threads=1), a).run()
+    Run(dict(small, threads=1), b).run()
+    Run(dict(small, threads=2), c).run()
     assert filecmp.cmp(a, b, shallow=False)
     assert filecmp.cmp(a, c, shallow=False)
+    if numba.config.NUMBA_NUM_THREADS < 2:
+        pytest.skip("one core: both runs were serial, the parallel kernels were not compared")
     t = read_trajectory(a)
     assert t.complete and t.n_particles[-1] > 20 and len(t) == 31
     d = str(tmp_path / "d.nc")
-    Run(dict(SMALL, seed=2), d).run()
+    Run(dict(small, seed=2), d).run()
     assert not filecmp.cmp(a, d, shallow=False)
 
 
@@ -63,13 +70,16 @@ def test_the_engine_runs_on_the_configured_threads_and_restores_the_callers(monk
     from proliferate.engine import engine as engine_module
 
     seen = []
-    kernel = engine_module.D.advance
 
-    def recording(*args):
-        seen.append(numba.get_num_threads())
-        return kernel(*args)
+    def recording(kernels, kernel):
+        def record(*args):
+            seen.append((kernels, numba.get_num_threads()))
+            return kernel(*args)
+        return record
 
-    monkeypatch.setattr(engine_module.D, "advance", recording)
+    # one thread runs the serial twins (cached, engine.serial), more the parallel kernels
+    for kernels in (engine_module.D, engine_module.serial):
+        monkeypatch.setattr(kernels, "advance", recording(kernels, kernels.advance))
     cap = numba.config.NUMBA_NUM_THREADS
     other = 1 if min(threads, cap) != 1 else cap  # the caller's count, different where the machine allows
     numba.set_num_threads(other)
@@ -77,7 +87,8 @@ def test_the_engine_runs_on_the_configured_threads_and_restores_the_callers(monk
         eng = Engine(dict(SMALL, threads=threads))
         st = initial_state(eng.cfg)
         eng.advance(st, 0.05)
-        assert seen and set(seen) == {min(threads, cap)}
+        expected = engine_module.serial if min(threads, cap) == 1 else engine_module.D
+        assert seen and set(seen) == {(expected, min(threads, cap))}
         assert numba.get_num_threads() == other
     finally:
         numba.set_num_threads(cap)

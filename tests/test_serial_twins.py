@@ -1,5 +1,7 @@
-"""engine.serial: the analysis's serial, cached twins of the engine's parallel kernels give
-the parallel kernels' results to the bit, and are cached (the point of having them)."""
+"""engine.serial: the serial, cached twins of the explicit engine's kernels (one-thread runs
+and the analysis) give the parallel kernels' results to the bit, are cached (the point of
+having them), and call twins, never a parallel kernel.  Whole trajectories:
+test_engine_run.py's thread-count test and the fingerprints of tests/hash_trajectories.py."""
 
 import numpy as np
 import pytest
@@ -52,9 +54,40 @@ def test_the_twins_are_cached_and_the_parallel_kernels_are_not():
     from proliferate._numba import CACHE
     if not CACHE:
         pytest.skip("caching turned off (PROLIFERATE_NUMBA_CACHE=0)")
-    for twin in (serial.candidate_pairs, serial._pair_kernel, serial._bodies_kernel):
+    twins = (serial.candidate_pairs, serial._pair_kernel, serial._bodies_kernel, serial.advance,
+             serial.snapshot_virial, serial.largest_contact)
+    for twin in twins:
         assert twin.targetoptions.get("parallel", False) is False
         assert twin._cache.__class__.__name__ != "NullCache"
     for kernel in (N.candidate_pairs, D._pair_kernel, D._bodies_kernel):
         assert kernel.targetoptions.get("parallel") is True
+    for kernel in (N.candidate_pairs, D._pair_kernel, D._bodies_kernel, D.advance):
         assert kernel._cache.__class__.__name__ == "NullCache"
+
+
+def _callees(kernel):
+    """The kernels a kernel's code names (its global names that are kernels)."""
+    from numba.core.registry import CPUDispatcher
+    f = kernel.py_func
+    named = (f.__globals__.get(k) for k in f.__code__.co_names)
+    return {v.py_func.__qualname__: v for v in named if isinstance(v, CPUDispatcher)}
+
+
+def test_no_twin_reaches_a_parallel_kernel():
+    """Every kernel reachable from the twins is serial (a cached caller of a parallel kernel
+    segfaults when loaded, numba #8578; and the serial engine would compile the parallel
+    kernels inside it), while dynamics itself keeps its parallel kernels."""
+    from proliferate._numba import is_parallel
+    seen, todo = set(), [serial.advance, serial.snapshot_virial, serial.largest_contact, serial.pair_forces]
+    while todo:
+        k = todo.pop()
+        if id(k) in seen:
+            continue
+        seen.add(id(k))
+        assert not is_parallel(k), k.py_func.__qualname__
+        todo += list(_callees(k).values())
+    assert len(seen) > 20  # advance's whole call tree was walked
+    g = serial.advance.py_func.__globals__
+    assert g["velocities"] is not D.velocities and not is_parallel(g["velocities"])
+    assert D.advance.py_func.__globals__["velocities"] is D.velocities  # the module itself untouched
+    assert is_parallel(D.velocities) and is_parallel(D._pair_kernel)

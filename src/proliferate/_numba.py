@@ -7,14 +7,17 @@
 * Parallel kernels, and every kernel that calls one, are never cached: a cached caller
   of a ``parallel=True`` function segfaults when loaded from the cache (numba issue
   #8578, open in 0.68; seen here).  Mark such callers ``jit(calls_parallel=True)``.
+  ``serial_twin`` makes cached serial copies of them for one-thread processes.
 * ``PROLIFERATE_NUMBA_CACHE=0`` turns caching off; ``NUMBA_CACHE_DIR`` moves it.
 """
 
 import hashlib
 import os
 import pathlib
+import types
 
 import numba
+from numba.core.registry import CPUDispatcher as Dispatcher
 
 _PACKAGE = pathlib.Path(__file__).resolve().parent
 
@@ -37,17 +40,49 @@ if CACHE:
 
 
 def jit(*args, calls_parallel=False, **kwargs):
-    """``numba.njit`` with the project's cache policy (see the module docstring)."""
+    """``numba.njit`` with the project's cache policy (see the module docstring).  The
+    dispatcher records ``calls_parallel``, so that ``serial_twin`` knows which kernels
+    need twins."""
     cacheable = CACHE and not kwargs.get("parallel", False) and not calls_parallel
     kwargs.setdefault("cache", cacheable)
-    return numba.njit(*args, **kwargs)
+    if args and callable(args[0]):
+        return _marked(numba.njit(*args, **kwargs), calls_parallel)
+    decorate = numba.njit(*args, **kwargs)
+    return lambda f: _marked(decorate(f), calls_parallel)
+
+
+def _marked(dispatcher, calls_parallel):
+    dispatcher.calls_parallel = calls_parallel
+    return dispatcher
+
+
+def is_parallel(obj):
+    """Whether ``obj`` is a kernel that runs in parallel or calls one (never cached)."""
+    return isinstance(obj, Dispatcher) and bool(
+        obj.targetoptions.get("parallel", False) or getattr(obj, "calls_parallel", False))
+
+
+_TWINS = {}
 
 
 def serial_twin(kernel):
-    """A cached serial copy of a parallel kernel: its Python function compiled without
-    ``parallel`` (``prange`` runs as ``range``), for callers that would otherwise compile
-    the parallel one in every short process (``engine.serial``)."""
-    return jit()(kernel.py_func)
+    """A cached serial copy of a parallel kernel, or of a kernel that calls one: its Python
+    function compiled without ``parallel`` (``prange`` runs as ``range``), whose calls to
+    such kernels go to their twins (its globals are a copy of the original's with the
+    twins in their place).  Each pair and each particle is computed by the same arithmetic
+    in the same order, so a twin's results are the original's to the bit; it loads from
+    the cache instead of compiling in every process (``engine.serial``)."""
+    if kernel in _TWINS:
+        return _TWINS[kernel]
+    f = kernel.py_func
+    scope = dict(f.__globals__)
+    copy = types.FunctionType(f.__code__, scope, f.__name__, f.__defaults__, f.__closure__)
+    copy.__qualname__, copy.__module__, copy.__doc__ = f.__qualname__, f.__module__, f.__doc__
+    twin = _TWINS[kernel] = jit()(copy)
+    for name, value in f.__globals__.items():  # after registering: kernels may call each other
+        if is_parallel(value):
+            scope[name] = serial_twin(value)
+    return twin
 
 
 def thread_count(threads):

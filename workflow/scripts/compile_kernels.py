@@ -1,7 +1,7 @@
-"""Thin adapter: a few steps of each shape, and the analysis's contact search on their
-last frame, so every cached kernel (the engine's contact and shape kernels and the
-analysis's serial twins of the parallel ones, engine/serial.py) is in the numba cache
-before jobs run side by side."""
+"""Thin adapter: a few steps of each shape on one thread, and the analysis's contact search
+on their last frame, so every cached kernel (the contact and shape kernels and the serial
+twins of the engine, engine/serial.py, which every one-thread simulation and analysis job
+runs) is in the numba cache before jobs run side by side."""
 import logging
 import os
 import tempfile

@@ -10,11 +10,12 @@ change.  ``initial_state(cfg)`` places the founders.
 
 import numpy as np
 
-from .._numba import numba_threads
+from .._numba import numba_threads, thread_count
 from ..config import validate
 from ..shapes import particle_length
 from ..shapes import shape as shape_of
 from . import dynamics as D
+from . import serial
 from .chebyshev import ChebyshevStepper
 from .implicit import ImplicitStepper, LinearImplicitStepper
 from .model import C_STEPS, IMPLICIT, LINEAR_IMPLICIT, N_COUNTERS, RKC, Particles, build
@@ -118,6 +119,12 @@ class Engine:
         kind = steppers.get(self.model.integrator)
         self.stepper = kind(self) if kind is not None else None
 
+    def _kernels(self):
+        """The explicit kernels for the config's thread count: on one thread their serial
+        twins, which load from the numba cache instead of compiling in every process
+        (``engine.serial``; the same results to the bit)."""
+        return serial if thread_count(self.cfg["threads"]) == 1 else D
+
     @property
     def width(self):
         """The particles' fixed width W."""
@@ -135,12 +142,12 @@ class Engine:
     def virial(self, st):
         """Per-particle contact virial (sxx, syy, sxy) of the state's live particles."""
         with numba_threads(self.cfg["threads"]):
-            return D.snapshot_virial(st.n, self.model, self.grid, st.x, st.y, st.theta, st.g)
+            return self._kernels().snapshot_virial(st.n, self.model, self.grid, st.x, st.y, st.theta, st.g)
 
     def largest_contact(self, st):
         """Largest contact measure (rods: overlap depth, ellipses: chord) of the state."""
         with numba_threads(self.cfg["threads"]):
-            return float(D.largest_contact(st.n, self.model, self.grid, st.x, st.y, st.theta, st.g))
+            return float(self._kernels().largest_contact(st.n, self.model, self.grid, st.x, st.y, st.theta, st.g))
 
     def advance(self, st, t_target):
         """Advance ``st`` in place to ``t_target`` (growing its capacity as needed) or
@@ -156,7 +163,7 @@ class Engine:
             if self.stepper is not None:
                 status, n, next_id, t, i, j, val = self.stepper.advance(st, t_target, self.counters)
             else:
-                status, n, next_id, t, i, j, val = D.advance(
+                status, n, next_id, t, i, j, val = self._kernels().advance(
                     st.n, st.particles(), st.next_id, st.t, t_target, self.model, self.grid, self.counters,
                 )
             st.n, st.next_id, st.t = n, next_id, t

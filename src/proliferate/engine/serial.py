@@ -1,35 +1,28 @@
-"""Serial, cached twins of the engine's parallel kernels, for code that calls them on a
-few frames in a short process: the analysis jobs of the workflow.
+"""Serial, cached twins of the explicit engine's kernels, for every process that runs on
+one thread: each workflow simulation (``threads: 1``, through ``Engine``) and the
+analysis jobs, which call the contact search on a few frames.
 
-A parallel kernel is never cached (``_numba``: numba issue #8578), so every such process
-compiled the engine's afresh: about 7 of an overlap-statistics job's 8 s, some 200 s of
-CPU in the default reproduction.  A twin is the same Python function compiled without
-``parallel`` (``prange`` runs as ``range``) and cached; each pair and each particle is
-computed by the same arithmetic, so its results are the parallel kernel's to the bit
-(``tests/test_serial_twins.py``).
+A parallel kernel, and any kernel that calls one, is never cached (``_numba``: numba
+issue #8578), so every such process compiled the engine afresh: about 28 s of CPU per
+simulation in session 20 (a whole rod disk run at a_d 2 took 31 s), and 7 of an
+overlap-statistics job's 8 s.  A twin (``_numba.serial_twin``) is the same Python
+function compiled without ``parallel`` and cached, its calls to parallel kernels going to
+their twins; each pair and each particle is computed by the same arithmetic and summed
+in the same order, so its results are the parallel kernel's to the bit
+(``tests/test_serial_twins.py``; the fingerprints of ``tests/hash_trajectories.py``).
 
-Why the simulations do not run on them (measured in session 19, one thread, a dense
-frame of each shape): the serial twins are slower per call than the parallel kernels on
-one thread (a rod velocity evaluation 181 against 130 us, the cell list 58 against 30,
-an ellipse one 735 against 676), which over a whole run costs more than the 13 s of
-compilation they save; for a few frames the compilation is all that counts."""
+Per call on one thread a twin costs about what the parallel kernel does (session 20,
+dense frames: the rod pair kernel 1.06x, the ellipse one 0.99x, the cell list 1.25x;
+``tests/bench/serial_engine.py`` measures whole runs of both)."""
 
 from .._numba import serial_twin
 from . import dynamics as D
-from . import neighbours as N
 
-candidate_pairs = serial_twin(N.candidate_pairs)
+advance = serial_twin(D.advance)
+snapshot_virial = serial_twin(D.snapshot_virial)
+largest_contact = serial_twin(D.largest_contact)
+particle_bodies = serial_twin(D.particle_bodies)
+pair_forces = serial_twin(D.pair_forces)
+candidate_pairs = serial_twin(D.candidate_pairs)
 _bodies_kernel = serial_twin(D._bodies_kernel)
 _pair_kernel = serial_twin(D._pair_kernel)
-
-
-def particle_bodies(n, m, g, th, w):
-    """``dynamics.particle_bodies``, serial."""
-    _bodies_kernel(n, m.shape, m.a_d, m.width, m.rc, m.friction, g, th,
-                   w.L, w.c, w.s, w.hx, w.hy, w.rb, w.mut, w.mur)
-
-
-def pair_forces(n, m, x, y, w, first, pj, pdx, listed=False):
-    """``dynamics.pair_forces``, serial."""
-    return _pair_kernel(n, m.shape, m.rc, m.stiffness, m.smoothing, x, y, w.c, w.s, w.hx, w.hy, first, pj, pdx,
-                        listed, w.rb, m.period)
