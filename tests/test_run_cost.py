@@ -27,13 +27,13 @@ def test_the_previous_cost_of_a_scene_is_its_dearest_seed_and_no_other_scene(tmp
     _bench(tmp_path / "rod_channel_ad1_seed0.tsv", 900.0, 800.0)
     _bench(tmp_path / "ellipse_disk_ad1_seed0.tsv", 900.0, 800.0)
     costs = scene_costs(str(tmp_path))
-    assert previous_cost(costs, "rod", "disk", "1") == 240.0
-    assert previous_cost(costs, "rod", "disk", "1.5") == 800.0
+    assert previous_cost(costs, "rod", "disk", "1") == 260.0  # wall seconds: snakemake's CPU lags by 30-s samples
+    assert previous_cost(costs, "rod", "disk", "1.5") == 900.0
     assert previous_cost(costs, "rod", "disk", "4") == 0.0
     assert previous_cost(scene_costs(str(tmp_path / "missing")), "rod", "disk", "1") == 0.0
 
 
-def test_a_file_without_cpu_time_counts_its_wall_time_and_a_broken_one_nothing(tmp_path):
+def test_a_file_without_cpu_time_counts_and_a_broken_one_does_not(tmp_path):
     _bench(tmp_path / "rod_disk_ad2_seed0.tsv", 95.0, "")
     (tmp_path / "rod_disk_ad2_seed1.tsv").write_text(HEADER)  # header only: being written
     (tmp_path / "rod_disk_ad2_seed2.tsv").write_text("not a benchmark\n")
@@ -44,8 +44,8 @@ def test_a_scene_never_run_is_scheduled_as_the_dearest_known(tmp_path):
     _bench(tmp_path / "rod_disk_ad1_seed0.tsv", 200.0, 150.0)
     _bench(tmp_path / "rod_channel_ad1_seed0.tsv", 900.0, 800.0)
     costs = scene_costs(str(tmp_path))
-    assert scheduling_priority(costs, "rod", "disk", "1") == 150.0  # known: its own cost
-    assert scheduling_priority(costs, "ellipse", "disk", "0.5") == 800.0  # unknown: may be the longest
+    assert scheduling_priority(costs, "rod", "disk", "1") == 200.0  # known: its own cost
+    assert scheduling_priority(costs, "ellipse", "disk", "0.5") == 900.0  # unknown: may be the longest
     assert scheduling_priority(scene_costs(str(tmp_path / "fresh")), "rod", "disk", "1") == 0.0
 
 
@@ -64,8 +64,8 @@ def test_benchmarks_of_this_directory_outrank_the_prior(tmp_path):
     _bench(tmp_path / "rod_channel_ad2_seed0.tsv", 60.0, 50.0)
     prior = {"rod_channel_ad2": 100.0, "rod_channel_ad4": 400.0}
     costs = scene_costs(str(tmp_path))
-    assert scheduling_priority(costs, "rod", "channel", "2", prior) == 50.0
-    assert scheduling_priority(costs, "rod", "channel", "4", prior) == 50.0  # unknown here: the dearest here
+    assert scheduling_priority(costs, "rod", "channel", "2", prior) == 60.0
+    assert scheduling_priority(costs, "rod", "channel", "4", prior) == 60.0  # unknown here: the dearest here
 
 
 def test_the_prior_file_round_trips_and_the_shipped_one_covers_the_default_grid(tmp_path):

@@ -24,19 +24,21 @@ def benchmark_seconds(path):
 
 
 def scene_costs(bench_dir):
-    """{scene: the largest CPU seconds (wall where CPU was not recorded) of any seed's run}
-    from ``bench_dir/{shape}_{geometry}_ad{aspect}_seed{seed}.tsv``, every file read once;
-    a file being written, or not a benchmark, gives no estimate."""
+    """{scene: the largest wall seconds of any seed's run} from
+    ``bench_dir/{shape}_{geometry}_ad{aspect}_seed{seed}.tsv``, every file read once; a
+    file being written, or not a benchmark, gives no estimate.  Wall, not CPU: a
+    simulation runs on one thread, so its wall time is its CPU time where the cores are
+    not shared, while snakemake records CPU time only by samples 30 s apart (a 31-s run
+    recorded 15 s in session 19; tests/bench/workflow_cost.py's docstring)."""
     costs = {}
     for path in glob.glob(os.path.join(glob.escape(bench_dir), "*_seed*.tsv")):
         scene = os.path.basename(path).rsplit("_seed", 1)[0]
         try:
-            wall, cpu = benchmark_seconds(path)
+            wall, _ = benchmark_seconds(path)
         except (OSError, StopIteration, KeyError, ValueError):
             continue
-        cost = cpu if math.isfinite(cpu) else wall
-        if math.isfinite(cost):
-            costs[scene] = max(cost, costs.get(scene, cost))
+        if math.isfinite(wall):
+            costs[scene] = max(wall, costs.get(scene, wall))
     return costs
 
 
@@ -46,7 +48,7 @@ def scene_name(shape, geometry, aspect):
 
 
 def read_prior(path):
-    """{scene: CPU seconds} of a cost prior (``write_prior``); {} if there is none."""
+    """{scene: seconds} of a cost prior (``write_prior``); {} if there is none."""
     if not os.path.exists(path):
         return {}
     with open(path) as fh:
@@ -55,11 +57,11 @@ def read_prior(path):
 
 
 def write_prior(costs, path, source):
-    """Write ``costs`` ({scene: CPU seconds}) as a cost prior, with its source."""
+    """Write ``costs`` ({scene: seconds of a one-thread run}) as a cost prior, with its source."""
     with open(path, "w") as fh:
-        fh.write(f"# What each scene's simulation cost (CPU seconds): the workflow's scheduling order in a\n"
+        fh.write(f"# What each scene's simulation cost (wall seconds of a one-thread run): the workflow's scheduling order in a\n"
                  f"# working directory without benchmark files (proliferate.run_cost). Source: {source}\n")
-        fh.write("scene\tcpu_seconds\n")
+        fh.write("scene\tseconds\n")
         for scene in sorted(costs):
             fh.write(f"{scene}\t{costs[scene]:.0f}\n")
 

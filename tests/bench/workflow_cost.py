@@ -1,13 +1,20 @@
 """What a workflow run cost, from snakemake's own benchmark files: wall seconds per rule
-(count, total, range), CPU seconds per rule (which other work sharing the cores does not
-inflate as much), the simulations per shape, and the sums.
+(count, total, range), CPU seconds per rule, the simulations per shape, and the sums.
+
+Snakemake samples a job's CPU time (every 30 s after its first 30: ``BENCHMARK_INTERVAL``
+in snakemake/benchmark.py) and records the last sample, so ``cpu_time`` lags the job's
+true CPU time by up to 30 s (a 31-s simulation recorded 15 s in session 19); the wall
+seconds ``s`` are exact.  Every job of the workflow but ``compile_kernels`` runs on one
+thread, two side by side on two cores, so a job's wall time is its CPU time where nothing
+else shares the machine: the projection and the prior use wall seconds since session 20.
 
 With ``--project A,B,... SEEDS``: what a grid of those a_d and seeds would cost on this
-machine, from the measured CPU time of each simulation (issue 11: 8 a_d x 3 seeds in an
+machine, from the measured wall time of each simulation (issue 11: 8 a_d x 3 seeds in an
 hour). Each (shape, domain) is interpolated in log cost against log a_d between the
-measured a_d (never extrapolated), each run gets the measured analysis CPU per run, and
-the sum is divided by the cores: a lower bound on the wall time, beside the same sum
-scaled by the measured run's own wall-to-CPU ratio when its wall time is given.
+measured a_d (never extrapolated), each run gets the measured wall time of the other jobs
+per run, and the sum is divided by the cores: a lower bound on the run's wall time,
+beside the same sum scaled by the measured run's own ratio of elapsed time to job time
+per core when its elapsed time is given (``--wall``: what the cores idled, as at the end).
 
 With ``--tail T --logs LOGS``: the share of each simulation's wall time spent after
 simulated time T (what a shorter ``t_end`` would save).
@@ -18,8 +25,8 @@ Run: python tests/bench/workflow_cost.py BENCHMARKS_DIR [label] > docs/default_r
      python tests/bench/workflow_cost.py BENCHMARKS_DIR --against OLD_BENCHMARKS_DIR   (or a cost prior .tsv)
      python tests/bench/workflow_cost.py BENCHMARKS_DIR --write-prior workflow/cost_prior.tsv --source "WHICH RUN"
 
-With ``--write-prior``: each scene's simulation CPU seconds as the fresh clone's
-scheduling order (``proliferate.run_cost.read_prior``).
+With ``--write-prior``: each scene's simulation seconds (``run_cost.scene_costs``) as the
+fresh clone's scheduling order (``proliferate.run_cost.read_prior``).
 
 With ``--against``: each simulation's CPU time against the same run's in another
 workflow run (session 18: the new ellipse root search, against session 16's
@@ -65,17 +72,18 @@ def main(root, label=""):
 RUN_NAME = re.compile(r"(?P<shape>[a-z]+)_(?P<geometry>[a-z]+)_ad(?P<aspect>[0-9.eE+-]+)_seed(?P<seed>[0-9]+)\.tsv$")
 
 
-def simulation_cpu(root):
-    """{(shape, geometry): {a_d: mean CPU seconds over the seeds}} of the simulate jobs."""
+def simulation_seconds(root):
+    """{(shape, geometry): {a_d: mean wall seconds over the seeds}} of the simulate jobs
+    (one thread each: their CPU time, which snakemake records only by 30-s samples)."""
     runs = collections.defaultdict(lambda: collections.defaultdict(list))
     for path in glob.glob(os.path.join(root, "simulate", "*.tsv")):
         m = RUN_NAME.search(os.path.basename(path))
-        runs[(m["shape"], m["geometry"])][float(m["aspect"])].append(benchmark_seconds(path)[1])
+        runs[(m["shape"], m["geometry"])][float(m["aspect"])].append(benchmark_seconds(path)[0])
     return {k: {a: float(np.mean(v)) for a, v in by_a.items()} for k, by_a in runs.items()}
 
 
 def interpolated_cost(measured, a_d):
-    """CPU seconds at a_d, interpolated in log-log between the measured a_d."""
+    """Seconds at a_d, interpolated in log-log between the measured a_d."""
     aspects = sorted(measured)
     if not aspects[0] <= a_d <= aspects[-1]:
         raise SystemExit(f"a_d = {a_d:g} is outside the measured a_d {aspects[0]:g}-{aspects[-1]:g}: not extrapolated")
@@ -83,15 +91,15 @@ def interpolated_cost(measured, a_d):
 
 
 def project(root, aspects, seeds, cores=2, wall=None):
-    sims = simulation_cpu(root)
+    sims = simulation_seconds(root)
     n_measured = sum(len(v) for v in sims.values())
-    total_cpu = sum(benchmark_seconds(p)[1] for p in glob.glob(os.path.join(root, "**", "*.tsv"), recursive=True))
+    total_job = sum(benchmark_seconds(p)[0] for p in glob.glob(os.path.join(root, "**", "*.tsv"), recursive=True))
     measured_sim = sum(sum(v.values()) for v in sims.values())
-    per_run_rest = (total_cpu - measured_sim) / n_measured  # analysis, figures, compile: per run
+    per_run_rest = (total_job - measured_sim) / n_measured  # analysis, figures, compile: per run
     print(f"Projected by `python tests/bench/workflow_cost.py {root} --project {','.join(f'{a:g}' for a in aspects)} {seeds}` "
-          f"from the CPU time of the {n_measured} simulations measured there (log-log in a_d between them), "
-          f"plus {per_run_rest:.0f} s of analysis CPU per run as measured.\n")
-    print("| shape | domain | CPU per seed [s] | runs | CPU [s] |")
+          f"from the wall time of the {n_measured} one-thread simulations measured there (log-log in a_d between them), "
+          f"plus {per_run_rest:.0f} s of the other jobs per run as measured.\n")
+    print("| shape | domain | seconds per seed | runs | seconds |")
     print("|---|---|---|---|---|")
     grand = 0.0
     for (shape, geometry), measured in sorted(sims.items()):
@@ -100,10 +108,11 @@ def project(root, aspects, seeds, cores=2, wall=None):
         grand += cpu
         print(f"| {shape} | {geometry} | {per_seed:.0f} | {seeds * len(aspects)} | {cpu:.0f} |")
     runs = seeds * len(aspects) * len(sims)
-    line = (f"\n{runs} runs: {grand:.0f} s of CPU, at least {grand / cores / 60:.0f} min on {cores} cores "
-            f"(the measured run: {total_cpu / cores / 60:.0f} min of CPU per core")
+    line = (f"\n{runs} runs: {grand:.0f} s of one-thread jobs, at least {grand / cores / 60:.0f} min on {cores} cores "
+            f"(the measured run: {total_job / cores / 60:.0f} min of jobs per core")
     if wall:
-        line += f", {wall / 60:.0f} min of wall time; at its wall-to-CPU ratio the grid takes {grand / total_cpu * wall / 60:.0f} min"
+        line += (f", {wall / 60:.0f} min elapsed; at its ratio of elapsed time to job time per core the grid takes "
+                 f"{grand / total_job * wall / 60:.0f} min")
     print(line + ").")
 
 
