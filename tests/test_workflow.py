@@ -36,9 +36,10 @@ def _jobs(output):
 
 
 def test_the_runs_whose_scene_cost_most_before_start_first(tmp_path):
-    """Rule simulate's priority: a scene's CPU seconds from an earlier run's benchmark
-    file (any seed), so that adding seeds starts the dearest runs first; a scene never
-    run counts as the dearest."""
+    """Rule simulate's priority: a scene's wall seconds from an earlier run's benchmark
+    file (any seed; one thread, so its CPU time, which snakemake records only by 30-s
+    samples), so that adding seeds starts the dearest runs first; a scene never run
+    counts as the dearest."""
     wd = _copy_workflow(tmp_path)
     os.makedirs(os.path.join(wd, "benchmarks", "simulate"))
     with open(os.path.join(wd, "benchmarks", "simulate", "ellipse_disk_ad0.5_seed0.tsv"), "w") as fh:
@@ -49,13 +50,13 @@ def test_the_runs_whose_scene_cost_most_before_start_first(tmp_path):
     assert r.returncode == 0, r.stderr
     sims = [j for j in r.stdout.split("\n\n") if "rule simulate:" in j]
     cheap = [j for j in sims if "rod_disk_ad2_seed" in j]
-    assert len(sims) == 2 * 8 * 2 * 3 and len(cheap) == 3 and all("priority: 73.46" in j for j in cheap)
-    assert all("priority: 1203.7" in j for j in sims if j not in cheap)  # known, or never run: the dearest
+    assert len(sims) == 2 * 8 * 2 * 3 and len(cheap) == 3 and all("priority: 80.3" in j for j in cheap)
+    assert all("priority: 1307.99" in j for j in sims if j not in cheap)  # known, or never run: the dearest
 
 
 def test_a_fresh_clone_starts_the_runs_the_cost_prior_names_dearest_first(tmp_path):
     """Without benchmark files, rule simulate's priority is workflow/cost_prior.tsv's
-    CPU seconds for the scene (session 18's fresh clone, without it, started its two
+    seconds for the scene (session 18's fresh clone, without it, started its two
     dearest runs 12th and 13th of 16)."""
     from proliferate.run_cost import estimated_cost, read_prior
     wd = _copy_workflow(tmp_path)
