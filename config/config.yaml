@@ -1,5 +1,6 @@
-# Default reproduction: laptop scale, 2 cores: 38 minutes on session 19's machine (the 4-a_d grid of
-# before: 23 there, 62 to 82 on earlier, about 2.5x slower machines; docs/default_run_cost.md). See README.md.
+# Default reproduction: laptop scale, 2 cores: 38 minutes on session 19's machine, 75 on session 20's,
+# about 2x slower (the 4-a_d grid of before: 23 on session 19's, 62 to 82 on earlier machines;
+# docs/default_run_cost.md). See README.md.
 grid:
   shape: [rod, ellipse]
   aspect: [0.5, 0.75, 1.0, 1.25, 1.5, 2.0, 3.0, 4.0]  # both sides of 4/3 (issue 11)
