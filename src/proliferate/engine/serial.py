@@ -11,9 +11,12 @@ their twins; each pair and each particle is computed by the same arithmetic and 
 in the same order, so its results are the parallel kernel's to the bit
 (``tests/test_serial_twins.py``; the fingerprints of ``tests/hash_trajectories.py``).
 
-Per call on one thread a twin costs about what the parallel kernel does (session 20,
-dense frames: the rod pair kernel 1.06x, the ellipse one 0.99x, the cell list 1.25x;
-``tests/bench/serial_engine.py`` measures whole runs of both)."""
+Per step on one thread the ellipses' twins cost what the parallel kernels do, the rods'
+about 1.1x (session 20, whole runs side by side, ``tests/bench/serial_engine.py``: rod
+disk at a_d 2 0.60x the CPU with the compilation counted, ellipse channel at a_d 2 0.87x,
+rod channel at a_d 0.75 1.07x; on dense frames the rod pair kernel 1.06x, the cell list
+1.25x; the rods' gap is not explained), so over the default grid the rods break about
+even and the ellipses save the compilation (docs/default_run_cost.md)."""
 
 from .._numba import serial_twin
 from . import dynamics as D
