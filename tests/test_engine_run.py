@@ -35,13 +35,13 @@ def test_same_seed_same_bytes_and_thread_count_does_not_matter(tmp_path, shape):
     Run(dict(small, threads=2), c).run()
     assert filecmp.cmp(a, b, shallow=False)
     assert filecmp.cmp(a, c, shallow=False)
-    if numba.config.NUMBA_NUM_THREADS < 2:
-        pytest.skip("one core: both runs were serial, the parallel kernels were not compared")
     t = read_trajectory(a)
     assert t.complete and t.n_particles[-1] > 20 and len(t) == 31
     d = str(tmp_path / "d.nc")
     Run(dict(small, seed=2), d).run()
     assert not filecmp.cmp(a, d, shallow=False)
+    if numba.config.NUMBA_NUM_THREADS < 2:
+        pytest.skip("one core: both runs were serial, the parallel kernels were not compared")
 
 
 def test_a_shorter_t_end_makes_the_first_frames_of_the_longer_run(tmp_path):

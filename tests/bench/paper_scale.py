@@ -26,6 +26,8 @@ import sys
 import time
 
 import yaml
+from proliferate.run_cost import scene_name
+from proliferate.shapes import SHAPES
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 SCENES = ("channel", "disk")
@@ -39,13 +41,9 @@ def scene_config(scene, shape="ellipse", aspect=4.0):
     return cfg
 
 
-def scene_name(shape, scene, aspect):
-    return f"{shape}_{scene}_ad{aspect:g}"
-
-
 def run_segment(outdir, scene, budget, threads, shape="ellipse", aspect=4.0):
     os.makedirs(outdir, exist_ok=True)
-    name = scene_name(shape, scene, aspect)
+    name = scene_name(shape, scene, f"{aspect:g}")
     cfg_path = os.path.join(outdir, f"{name}.yaml")
     with open(cfg_path, "w") as fh:
         yaml.safe_dump(scene_config(scene, shape, aspect), fh)
@@ -106,7 +104,7 @@ def main():
     run.add_argument("--scene", choices=SCENES, default="channel")
     run.add_argument("--budget", type=float, default=3600.0, help="wall seconds of the segment")
     run.add_argument("--threads", type=int, default=1)
-    run.add_argument("--shape", choices=("rod", "ellipse"), default="ellipse")
+    run.add_argument("--shape", choices=sorted(SHAPES), default="ellipse")
     run.add_argument("--aspect", type=float, default=4.0)
     rep = sub.add_parser("report", help="markdown of the segments so far")
     rep.add_argument("dir")

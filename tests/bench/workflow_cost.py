@@ -104,9 +104,9 @@ def project(root, aspects, seeds, cores=2, wall=None):
     grand = 0.0
     for (shape, geometry), measured in sorted(sims.items()):
         per_seed = sum(interpolated_cost(measured, a) for a in aspects)
-        cpu = seeds * (per_seed + len(aspects) * per_run_rest)
-        grand += cpu
-        print(f"| {shape} | {geometry} | {per_seed:.0f} | {seeds * len(aspects)} | {cpu:.0f} |")
+        seconds = seeds * (per_seed + len(aspects) * per_run_rest)
+        grand += seconds
+        print(f"| {shape} | {geometry} | {per_seed:.0f} | {seeds * len(aspects)} | {seconds:.0f} |")
     runs = seeds * len(aspects) * len(sims)
     line = (f"\n{runs} runs: {grand:.0f} s of one-thread jobs, at least {grand / cores / 60:.0f} min on {cores} cores "
             f"(the measured run: {total_job / cores / 60:.0f} min of jobs per core")
