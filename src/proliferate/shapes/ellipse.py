@@ -19,7 +19,7 @@ from .common import (PAIR_CONTACT, PAIR_CROSSING4, PAIR_DEEP, PAIR_NONE, Shape, 
 CODE = 1
 
 PARAMETERS = {
-    "ellipse_stiffness": P(450.0, float, "chord-law stiffness k_e, force per chord length (largest overlap <= 0.1 W in the default channel; used times a_d / 4 above a_d = 4, docs/model.md)", minimum=0.0, exclusive_minimum=True, ours=True),
+    "ellipse_stiffness": P(550.0, float, "chord-law stiffness k_e, force per chord length (largest overlap between settled particles <= 0.1 W over the default grid, with margin; used times a_d / 4 above a_d = 4, docs/model.md)", minimum=0.0, exclusive_minimum=True, ours=True),
     "ellipse_onset_chord": P(0.0, float, "chords shorter than this multiple of W carry k_e |c| (|c| / c_0), not k_e |c|: the force then ramps in like the overlap instead of its square root, so first touch is not infinitely stiff (0: the chord law as written; for rkc; not a gradient, so implicit uses its residual solver; not with channel_walls; docs/model.md)", minimum=0.0, maximum=1.0, ours=True),
     "max_chord": P(2.0, float, "stop if an ellipse contact's chord exceeds this multiple of W (a chord, not a depth: long flanks have long chords at small depths, and a_d = 8 needs about 4; docs/model.md)", minimum=0.0, exclusive_minimum=True),
 }
