@@ -3,7 +3,7 @@
 # fits many times and the disk is several correlation lengths across (docs/model.md).
 # 2 shapes x 15 a_d x 2 geometries x 5 seeds = 300 runs. Cost per run at this scale:
 # an a_d = 4 ellipse run needs more than 10 h of one core with Euler (the rate measured in
-# segments, docs/paper_scale.md); rods cost several times less (docs/default_run_cost.md
+# segments at ellipse_stiffness 450, docs/paper_scale.md; about 1.2x more at today's 550); rods cost several times less (docs/default_run_cost.md
 # for the default scale). Above a_d = 4 both keys are scaled by a_d / 4 (proliferate.stiffness):
 # at the default scale that made an a_d = 8 ellipse run 2.3x and a rod run 1.2x dearer
 # (docs/aspect_extremes_overlap.md).
