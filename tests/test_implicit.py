@@ -100,14 +100,16 @@ IMPLICIT_METHODS = {"implicit": dict(integrator="implicit", implicit_tol=1e-10),
                                             ("linear_implicit", "ellipse", 2), ("linear_implicit", "ellipse", 10)])
 def test_agrees_with_explicit_euler_as_the_step_shrinks(method, shape, n):
     """Both methods are first order: their difference at t = 0.002 halves with the step
-    (4e-6 -> 2e-6), so they converge to the same trajectory.  Ten ellipses are left out
+    (2e-6 -> 1e-6), so they converge to the same trajectory.  The steps sit inside the
+    first-order regime: at 4e-6 the two ellipses at k_e = 550 are not yet (4e-6 -> 2e-6
+    gave a ratio of 2.52, from 2e-6 on 1.99-2.06; at k_e = 450 2.01).  Ten ellipses are left out
     for Newton: it does not converge to 1e-10 there (docs/speed_accuracy.md, "Implicit
     integrator"); the linearised step does not iterate, so it takes them."""
     x, y, th, g = _cluster(shape, n=n, seed=n)
     st = _state(x, y, th, g)
     cfg = dict(BASE, shape=shape)
     diffs = []
-    for dt in (4e-6, 2e-6):
+    for dt in (2e-6, 1e-6):
         a, _ = _advance(dict(cfg, step_control="fixed", dt_fixed=dt), st, 0.002)
         b, _ = _advance(dict(cfg, **IMPLICIT_METHODS[method], step_control="fixed", dt_fixed=dt), st, 0.002)
         diffs.append(np.abs(_poses(a, n) - _poses(b, n)).max())
