@@ -1,6 +1,7 @@
 """proliferate.run_cost: earlier runs' costs from snakemake's benchmark files."""
 
 import math
+import os
 
 from proliferate.run_cost import (benchmark_seconds, previous_cost, read_prior, scene_costs, scheduling_priority,
                                    write_prior)
@@ -82,3 +83,24 @@ def test_the_prior_file_round_trips_and_the_shipped_one_covers_the_default_grid(
         for geometry in grid["geometry"]:
             for aspect in grid["aspect"]:
                 assert f"{shape}_{geometry}_ad{aspect:g}" in shipped  # measured, not interpolated
+
+
+def test_workflow_cost_against_compares_wall_seconds_on_both_sides(tmp_path, capsys):
+    """tests/bench/workflow_cost.py --against: a cost prior holds wall seconds, so this
+    run's side must be its wall seconds too, not snakemake's sampled CPU (the two
+    differed here by 10x, as a short job's CPU sample lags)."""
+    import importlib.util
+    spec = importlib.util.spec_from_file_location(
+        "workflow_cost", os.path.join(os.path.dirname(__file__), "bench", "workflow_cost.py"))
+    wc = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(wc)
+    for folder in ("new", "old"):
+        os.makedirs(tmp_path / folder / "simulate")
+    (tmp_path / "new" / "simulate" / "rod_disk_ad2_seed0.tsv").write_text(HEADER + "40.0\t0:00:40\t1\t1\t1\t1\t0\t0\t33\t4.0\n")
+    (tmp_path / "old" / "simulate" / "rod_disk_ad2_seed0.tsv").write_text(HEADER + "80.0\t0:01:20\t1\t1\t1\t1\t0\t0\t33\t70.0\n")
+    prior = tmp_path / "prior.tsv"
+    write_prior({"rod_disk_ad2": 60.0}, str(prior), "a test")
+    wc.against(str(tmp_path / "new"), str(prior))
+    assert "| rod_disk_ad2_seed0 | 60 | 40 | 1.50 |" in capsys.readouterr().out
+    wc.against(str(tmp_path / "new"), str(tmp_path / "old"))
+    assert "| rod_disk_ad2_seed0 | 80 | 40 | 2.00 |" in capsys.readouterr().out
