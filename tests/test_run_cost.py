@@ -96,8 +96,8 @@ def test_workflow_cost_against_compares_wall_seconds_on_both_sides(tmp_path, cap
     spec.loader.exec_module(wc)
     for folder in ("new", "old"):
         os.makedirs(tmp_path / folder / "simulate")
-    (tmp_path / "new" / "simulate" / "rod_disk_ad2_seed0.tsv").write_text(HEADER + "40.0\t0:00:40\t1\t1\t1\t1\t0\t0\t33\t4.0\n")
-    (tmp_path / "old" / "simulate" / "rod_disk_ad2_seed0.tsv").write_text(HEADER + "80.0\t0:01:20\t1\t1\t1\t1\t0\t0\t33\t70.0\n")
+    _bench(tmp_path / "new" / "simulate" / "rod_disk_ad2_seed0.tsv", 40.0, 4.0)
+    _bench(tmp_path / "old" / "simulate" / "rod_disk_ad2_seed0.tsv", 80.0, 70.0)
     prior = tmp_path / "prior.tsv"
     write_prior({"rod_disk_ad2": 60.0}, str(prior), "a test")
     wc.against(str(tmp_path / "new"), str(prior))

@@ -166,7 +166,7 @@ def against(root, before):
     print("| run | before [s] | after [s] | before / after |")
     print("|---|---|---|---|")
     sums = collections.defaultdict(lambda: [0.0, 0.0])
-    # ``before`` a benchmark folder, or a cost prior (its scenes' CPU seconds, seed 0's runs)
+    # ``before`` a benchmark folder, or a cost prior (its scenes' wall seconds, seed 0's runs)
     prior = read_prior(before) if os.path.isfile(before) else None
     for path in sorted(glob.glob(os.path.join(root, "simulate", "*.tsv"))):
         name = os.path.basename(path)[:-4]
