@@ -1,5 +1,7 @@
 """The claims report (``proliferate.claims``) on aggregates built by hand."""
 
+import math
+
 import numpy as np
 import xarray as xr
 
@@ -50,6 +52,44 @@ def test_effects_decide_by_twice_the_noise():
     assert C.Effect("x", -0.3, 0.1, "k").verdict == C.FAILS
     assert C.Effect("x", 0.15, 0.1, "k").verdict == C.OPEN
     assert C.Effect("x", 0.3, np.nan, "k").verdict == C.OPEN  # no noise estimate: never a verdict
+
+
+def test_a_seed_error_is_held_to_students_t_at_the_level_of_two_normal_errors():
+    """Closed forms of Student's t: with one degree of freedom its quantile is
+    tan(pi (p - 1/2)); with two, t^2 = 2 u^2 / (1 - u^2), u = 2 p - 1."""
+    p = 0.5 * (1.0 + math.erf(2.0 / math.sqrt(2.0)))  # the normal CDF at 2
+    assert C.critical(math.inf) == 2.0
+    assert math.isclose(C.critical(1), math.tan(math.pi * (p - 0.5)), rel_tol=1e-9)
+    u = 2.0 * p - 1.0
+    assert math.isclose(C.critical(2), math.sqrt(2.0 * u * u / (1.0 - u * u)), rel_tol=1e-9)
+    assert 2.0 < C.critical(30) < C.critical(9) < C.critical(2)
+    # three standard errors: enough for a noise known from many frames, not from three seeds
+    assert C.Effect("x", 0.3, 0.1, "time std of one run").verdict == C.HOLDS
+    assert C.Effect("x", 0.3, 0.1, "seed standard error", dof=2).verdict == C.OPEN
+    assert C.Effect("x", -0.3, 0.1, "seed standard error", dof=2).verdict == C.OPEN
+    assert C.Effect("x", -0.5, 0.1, "seed standard error", dof=2).verdict == C.FAILS
+
+
+def test_with_three_seeds_a_three_error_effect_is_not_resolved_and_the_row_says_why():
+    ch = _channel(_q_sign, jitter=0.0)
+    rod2 = dict(shape="rod", a_d=2.0)
+    ch["Q_yy"].loc[rod2] = [0.02, 0.05, 0.08]  # mean 0.05, seed standard error 0.0173: 2.9 errors
+    ch = with_seed_spread(ch, ["Q_yy"])
+    r = _row(C.evaluate({"channel": ch})[0], "Q_yy_sign")
+    assert r["verdict"] == C.OPEN and "within 4.53 s: rod a_d=2" in r["reason"]
+    assert "4.53 s with 3 seeds" in C.report_markdown({"channel": ch})
+    ch["Q_yy"].loc[rod2] = [0.09, 0.10, 0.11]  # 8.7 errors
+    ch = with_seed_spread(ch, ["Q_yy"])
+    r = _row(C.evaluate({"channel": ch})[0], "Q_yy_sign")
+    assert r["verdict"] == C.HOLDS and "beyond 4.53 s" in r["reason"]
+
+
+def test_the_fewest_seeds_behind_a_value_set_the_degrees_of_freedom():
+    ch = _channel(_q_sign)
+    assert C.fewest_seeds({"channel": ch}) == 3
+    ch["Q_yy"].loc[dict(shape="rod", a_d=2.0, seed=2)] = np.nan  # one run lost
+    assert C.fewest_seeds({"channel": with_seed_spread(ch, ["Q_yy"])}) == 2
+    assert C.fewest_seeds({"channel": _channel(_q_sign, seeds=(0,))}) == 1
 
 
 def test_sign_claim_holds_fails_and_is_open_as_the_data_say():

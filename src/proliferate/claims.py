@@ -17,8 +17,13 @@ Every claim turns into one or more *effects* that the claim says are positive (f
 - for fit parameters, the fit's standard error;
 - otherwise none.
 
-An effect beyond ``+2 s`` holds, beyond ``-2 s`` does not hold, anything else (or no
-noise estimate) is not resolved.  A claim holds if all its effects hold, does not hold
+An effect beyond ``+k s`` holds, beyond ``-k s`` does not hold, anything else (or no
+noise estimate) is not resolved.  ``k = 2`` for a noise known from many samples (a
+spread over a window's frames, a fit, half a bin).  A standard error between n seeds is
+itself estimated from n values, so its ``k`` is Student's t quantile with n - 1 degrees
+of freedom at the one-sided level of two normal standard errors (97.7%): 4.53 for three
+seeds, 14.0 for two, 2.32 for ten (``critical``).  Two standard errors from three seeds
+would let a null effect pass one way or the other in 18% of cases instead of 4.6%.  A claim holds if all its effects hold, does not hold
 if any does not, and is otherwise not resolved.  A claim that uses a run outside the
 overlap criterion (``studies.overlap``) is not resolved, and says so.
 
@@ -33,10 +38,19 @@ import math
 
 import numpy as np
 import xarray as xr
+from scipy import stats
 
 HOLDS, FAILS, OPEN = "holds", "does not hold", "not resolved"
 SIGMAS = 2.0
+LEVEL = float(stats.norm.cdf(SIGMAS))  # one-sided level of SIGMAS normal standard errors
 TRANSITION = 4.0 / 3.0  # the paper's oblate-prolate transition of a_d
+
+
+def critical(dof):
+    """How many noise estimates an effect must be beyond: SIGMAS for a noise known from
+    many samples (``dof`` infinite), Student's t at the same one-sided level for a
+    standard error estimated with ``dof`` degrees of freedom (seeds - 1)."""
+    return SIGMAS if math.isinf(dof) else float(stats.t.ppf(LEVEL, dof))
 
 
 @dataclasses.dataclass
@@ -45,6 +59,11 @@ class Effect:
     value: float  # positive if the claim is right
     noise: float  # NaN if unknown
     noise_kind: str
+    dof: float = math.inf  # degrees of freedom of the noise estimate (seeds - 1 for a seed error)
+
+    @property
+    def threshold(self):
+        return critical(self.dof)
 
     @property
     def verdict(self):
@@ -52,11 +71,16 @@ class Effect:
             return OPEN
         if not np.isfinite(self.noise):
             return OPEN
-        if self.value > SIGMAS * self.noise:
+        if self.value > self.threshold * self.noise:
             return HOLDS
-        if self.value < -SIGMAS * self.noise:
+        if self.value < -self.threshold * self.noise:
             return FAILS
         return OPEN
+
+
+def _beyond(effects):
+    """``2 s`` or ``4.53 s``, or both, for the thresholds these effects were held to."""
+    return " / ".join(f"{k:.3g} s" for k in sorted({e.threshold for e in effects}))
 
 
 def _run_label(run, why=""):
@@ -88,14 +112,14 @@ class Result:
         verdicts = [e.verdict for e in self.effects]
         kinds = sorted({e.noise_kind for e in self.effects})
         if FAILS in verdicts:
-            bad = [e.label for e in self.effects if e.verdict == FAILS]
-            return FAILS, f"opposite beyond {SIGMAS:g} s: {'; '.join(bad)} (s: {', '.join(kinds)})"
+            bad = [e for e in self.effects if e.verdict == FAILS]
+            return FAILS, f"opposite beyond {_beyond(bad)}: {'; '.join(e.label for e in bad)} (s: {', '.join(kinds)})"
         if all(v == HOLDS for v in verdicts):
-            return HOLDS, f"every effect beyond {SIGMAS:g} s (s: {', '.join(kinds)})"
+            return HOLDS, f"every effect beyond {_beyond(self.effects)} (s: {', '.join(kinds)})"
         if any(not np.isfinite(e.noise) for e in self.effects):
             return OPEN, "no noise estimate (one seed, and no spread over time for this quantity): run more seeds"
-        weak = [e.label for e in self.effects if e.verdict == OPEN]
-        return OPEN, f"within {SIGMAS:g} s: {'; '.join(weak)} (s: {', '.join(kinds)})"
+        weak = [e for e in self.effects if e.verdict == OPEN]
+        return OPEN, f"within {_beyond(weak)}: {'; '.join(e.label for e in weak)} (s: {', '.join(kinds)})"
 
 
 @dataclasses.dataclass
@@ -648,6 +672,22 @@ def breaches(overlap, geometry, shape, a_d):
     return out or ["overlap_ok = 0"]
 
 
+def fewest_seeds(agg):
+    """The fewest seeds behind any value of the aggregates that carry a seed spread: the
+    degrees of freedom of every seed standard error are taken from it (conservative
+    where one point has fewer seeds than the rest; a fit's error is held to it too when
+    the fit's own error is the larger)."""
+    counts = []
+    for ds in agg.values():
+        for name in ds.data_vars:
+            if f"{name}_seed_std" in ds and "seed" in ds[name].dims:
+                n = np.isfinite(ds[name]).sum("seed")
+                n = n.where(np.isfinite(ds[name]).any("seed"))  # points the grid does not have
+                if np.isfinite(n).any():
+                    counts.append(int(n.min()))
+    return min(counts, default=1)
+
+
 def _shapes_run(agg):
     return {str(s) for ds in agg.values() if "shape" in ds.coords for s in ds["shape"].values}
 
@@ -659,6 +699,7 @@ def evaluate(agg):
     flagged = flagged_runs(agg["overlap"]) if "overlap" in agg else set()
     drifting = drifting_runs(agg)
     have = _shapes_run(agg)
+    seed_dof = fewest_seeds(agg) - 1
     rows = []
     for claim in CLAIMS:
         missing = [s for s in claim.shapes if s not in have]
@@ -668,6 +709,9 @@ def evaluate(agg):
             effects, runs, note = [], set(), f"aggregate missing: {err}"
         if missing:
             effects, runs, note = [], set(), f"no {' or '.join(missing)} runs in this grid"
+        for e in effects:
+            if "seed standard error" in e.noise_kind and seed_dof >= 1:  # one seed: no seed error in it
+                e.dof = seed_dof
         result = Result(claim, effects, {(g, s, float(a)) for g, s, a in runs}, note)
         verdict, reason = result.verdict_and_reason(flagged, drifting)
         rows.append({"claim": claim, "verdict": verdict, "reason": reason, "effects": effects})
@@ -685,7 +729,11 @@ def report_markdown(agg, grid_note="", source="`snakemake` (rule `claims`, `prol
     lines = ["# The paper's claims, tested on this run's aggregates", "",
              f"Generated by {source}; do not edit. "
              "Effects are positive where the paper is right; a verdict needs every effect beyond "
-             f"{SIGMAS:g} s (s: the noise named in each row; see `proliferate.claims`).", ""]
+             f"{SIGMAS:g} s (s: the noise named in each row; see `proliferate.claims`), or, where s is a standard "
+             "error between seeds, beyond Student's t at the same one-sided level "
+             f"({LEVEL:.1%}) with seeds - 1 degrees of freedom"
+             + (f": {critical(fewest_seeds(agg) - 1):.3g} s with {fewest_seeds(agg)} seeds" if fewest_seeds(agg) >= 2 else "")
+             + ".", ""]
     if grid_note:
         lines += [grid_note, ""]
     counts = {v: sum(r["verdict"] == v for r in rows) for v in (HOLDS, FAILS, OPEN)}
