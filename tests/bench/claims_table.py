@@ -1,12 +1,17 @@
 """The claims report's verdicts side by side, one column per set of aggregates.
 
-Run: python tests/bench/claims_table.py OUT.md LABEL=AGGREGATES_DIR [LABEL=AGGREGATES_DIR ...]
+Run: python tests/bench/claims_table.py OUT.md LABEL=AGGREGATES_DIR[=twice] [...]
 (each AGGREGATES_DIR a workflow's results/aggregates; session 17: docs/claims_seeds.md, one
-seed against two).  ``verdict_table`` also writes tests/bench/window_choice.py's table.
+seed against two).  A column ending ``=twice`` holds seed errors to twice themselves, the
+rule before session 22, instead of Student's t (``proliferate.claims.critical``), to show
+what the rule changes.  ``verdict_table`` also writes tests/bench/window_choice.py's table.
 """
 import argparse
+import contextlib
 import os
+from unittest import mock
 
+from proliferate import claims
 from proliferate.claims import evaluate, load
 
 SHORT = {"holds": "holds", "does not hold": "**does not hold**", "not resolved": "not resolved"}
@@ -45,12 +50,18 @@ def main():
     args = ap.parse_args()
     names, results = [], []
     for spec in args.sets:
-        label, folder = spec.split("=", 1)
+        label, folder, *rule = spec.split("=")
+        if rule not in ([], ["twice"]):
+            ap.error(f"{spec}: a column is LABEL=AGGREGATES_DIR or LABEL=AGGREGATES_DIR=twice")
         paths = {k: os.path.join(folder, f"{k}.nc") for k in AGGREGATES if os.path.exists(os.path.join(folder, f"{k}.nc"))}
         names.append(label)
-        results.append(evaluate(load(paths))[0])
+        twice = mock.patch.object(claims, "critical", lambda dof: claims.SIGMAS) if rule else contextlib.nullcontext()
+        with twice:
+            results.append(evaluate(load(paths))[0])
     intro = ("The claims report's verdicts on each set of aggregates (`proliferate.claims.evaluate` at this code): "
-             + "; ".join(f"{spec.split('=', 1)[0]}: `{spec.split('=', 1)[1]}`" for spec in args.sets) + ".")
+             + "; ".join(f"{spec.split('=')[0]}: `{spec.split('=')[1]}`"
+                         + (" with seed errors held to twice themselves (the rule before session 22)"
+                            if spec.endswith("=twice") else "") for spec in args.sets) + ".")
     with open(args.out, "w") as fh:
         fh.write(verdict_table(names, results, intro, "tests/bench/claims_table.py"))
 
