@@ -23,7 +23,10 @@ spread over a window's frames, a fit, half a bin).  A standard error between n s
 itself estimated from n values, so its ``k`` is Student's t quantile with n - 1 degrees
 of freedom at the one-sided level of two normal standard errors (97.7%): 4.53 for three
 seeds, 14.0 for two, 2.32 for ten (``critical``).  Two standard errors from three seeds
-would let a null effect pass one way or the other in 18% of cases instead of 4.6%.  A claim holds if all its effects hold, does not hold
+would let a null effect pass one way or the other in 18% of cases instead of 4.6%.  The
+degrees of freedom are the fewest seeds' (``fewest_seeds``) less one, also for the
+difference of two such means, whose Welch degrees of freedom lie between n - 1 and
+2 (n - 1): conservative.  A claim holds if all its effects hold, does not hold
 if any does not, and is otherwise not resolved.  A claim that uses a run outside the
 overlap criterion (``studies.overlap``) is not resolved, and says so.
 
