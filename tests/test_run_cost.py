@@ -85,15 +85,35 @@ def test_the_prior_file_round_trips_and_the_shipped_one_covers_the_default_grid(
                 assert f"{shape}_{geometry}_ad{aspect:g}" in shipped  # measured, not interpolated
 
 
-def test_workflow_cost_against_compares_wall_seconds_on_both_sides(tmp_path, capsys):
-    """tests/bench/workflow_cost.py --against: a cost prior holds wall seconds, so this
-    run's side must be its wall seconds too, not snakemake's sampled CPU (the two
-    differed here by 10x, as a short job's CPU sample lags)."""
+def _workflow_cost():
     import importlib.util
     spec = importlib.util.spec_from_file_location(
         "workflow_cost", os.path.join(os.path.dirname(__file__), "bench", "workflow_cost.py"))
     wc = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(wc)
+    return wc
+
+
+def test_workflow_cost_by_seed_sums_each_seeds_simulations(tmp_path, capsys):
+    """tests/bench/workflow_cost.py --by-seed: per (shape, domain) and seed the wall seconds
+    summed, with the run counts, and each seed's sum over the first seed's."""
+    os.makedirs(tmp_path / "simulate")
+    for name, wall in (("rod_disk_ad2_seed0", 40.0), ("rod_disk_ad4_seed0", 60.0), ("rod_disk_ad2_seed1", 50.0),
+                       ("rod_disk_ad4_seed1", 70.0), ("ellipse_channel_ad2_seed0", 100.0),
+                       ("ellipse_channel_ad2_seed1", 90.0)):
+        _bench(tmp_path / "simulate" / f"{name}.tsv", wall, 1.0)  # CPU samples are not what is summed
+    _workflow_cost().by_seed(str(tmp_path))
+    out = capsys.readouterr().out
+    assert "| rod | disk | 100 (2) | 120 (2) | 1.20 |" in out
+    assert "| ellipse | channel | 100 (1) | 90 (1) | 0.90 |" in out
+    assert "| all | | 200 | 210 | 1.05 |" in out
+
+
+def test_workflow_cost_against_compares_wall_seconds_on_both_sides(tmp_path, capsys):
+    """tests/bench/workflow_cost.py --against: a cost prior holds wall seconds, so this
+    run's side must be its wall seconds too, not snakemake's sampled CPU (the two
+    differed here by 10x, as a short job's CPU sample lags)."""
+    wc = _workflow_cost()
     for folder in ("new", "old"):
         os.makedirs(tmp_path / folder / "simulate")
     _bench(tmp_path / "new" / "simulate" / "rod_disk_ad2_seed0.tsv", 40.0, 4.0)
