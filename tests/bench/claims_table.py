@@ -48,7 +48,7 @@ def main():
     ap.add_argument("out")
     ap.add_argument("sets", nargs="+", help="LABEL=AGGREGATES_DIR")
     args = ap.parse_args()
-    names, results = [], []
+    names, results, described = [], [], []
     for spec in args.sets:
         label, folder, *rule = spec.split("=")
         if rule not in ([], ["twice"]):
@@ -58,10 +58,10 @@ def main():
         twice = mock.patch.object(claims, "critical", lambda dof: claims.SIGMAS) if rule else contextlib.nullcontext()
         with twice:
             results.append(evaluate(load(paths))[0])
+        described.append(f"{label}: `{folder}`"
+                         + (" with seed errors held to twice themselves (the rule before session 22)" if rule else ""))
     intro = ("The claims report's verdicts on each set of aggregates (`proliferate.claims.evaluate` at this code): "
-             + "; ".join(f"{spec.split('=')[0]}: `{spec.split('=')[1]}`"
-                         + (" with seed errors held to twice themselves (the rule before session 22)"
-                            if spec.endswith("=twice") else "") for spec in args.sets) + ".")
+             + "; ".join(described) + ".")
     with open(args.out, "w") as fh:
         fh.write(verdict_table(names, results, intro, "tests/bench/claims_table.py"))
 
