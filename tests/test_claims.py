@@ -92,6 +92,39 @@ def test_the_fewest_seeds_behind_a_value_set_the_degrees_of_freedom():
     assert C.fewest_seeds({"channel": _channel(_q_sign, seeds=(0,))}) == 1
 
 
+def test_a_lost_run_lowers_the_degrees_of_freedom_only_of_the_effects_that_use_it():
+    """Each effect holds its own seeds' degrees of freedom: a run lost at one point makes
+    that point's seed error a two-seed one (t = 14.0), and leaves every other effect at
+    three seeds' 4.53."""
+    ch = _channel(_q_sign, jitter=0.0)
+    ch["Q_yy"].loc[dict(shape="rod", a_d=2.0)] = [0.02, 0.05, 0.08]  # 2.9 errors of three seeds
+    ch["Q_yy"].loc[dict(shape="ellipse", a_d=4.0)] = [0.45, 0.55, np.nan]  # 9 errors of two seeds
+    ch = with_seed_spread(ch, ["Q_yy"])
+    effects = {e.label.split(":")[0]: e for e in _row(C.evaluate({"channel": ch})[0], "Q_yy_sign")["effects"]}
+    assert effects["ellipse a_d=4"].dof == 1 and effects["ellipse a_d=4"].verdict == C.OPEN  # 9 < 14.0
+    assert effects["rod a_d=2"].dof == 2 and effects["rod a_d=4"].dof == 2
+    assert all(e.verdict == C.HOLDS for k, e in effects.items() if k not in ("ellipse a_d=4", "rod a_d=2"))
+    # the same two-seed effect without the lost run's company: 9 errors of three seeds hold
+    ch["Q_yy"].loc[dict(shape="ellipse", a_d=4.0)] = [0.45, 0.55, 0.50]
+    ch = with_seed_spread(ch, ["Q_yy"])
+    effects = {e.label.split(":")[0]: e for e in _row(C.evaluate({"channel": ch})[0], "Q_yy_sign")["effects"]}
+    assert effects["ellipse a_d=4"].dof == 2 and effects["ellipse a_d=4"].verdict == C.HOLDS
+
+
+def test_combined_noises_add_in_quadrature_and_keep_the_fewest_degrees_of_freedom():
+    a = C.Noise(0.3, "seed standard error", 2)
+    b = C.Noise(0.4, "seed standard error", 4)
+    c = C.combined(a, b)
+    assert math.isclose(c.s, 0.5) and c.dof == 2 and c.kind == "seed standard error"
+    d = C.combined(a, C.Noise(0.025, "half an order bin"))
+    assert d.kind == "seed standard error and half an order bin" and d.dof == 2
+    assert C.combined(C.Noise(0.1, "fit standard error"), C.Noise(0.1, "fit standard error")).dof == math.inf
+    assert math.isclose(C.scaled(a, -2.0).s, 0.6) and C.scaled(a, -2.0).dof == 2
+    top = C.largest([C.Noise(0.1, "x", 9), C.Noise(0.2, "y", math.inf)])
+    assert top.s == 0.2 and top.kind == "y" and top.dof == 9
+    assert not np.isfinite(C.combined(a, C.NO_NOISE).s)  # an unknown noise stays unknown
+
+
 def test_sign_claim_holds_fails_and_is_open_as_the_data_say():
     rows, _, _ = C.evaluate({"channel": _channel(_q_sign)})
     assert _row(rows, "Q_yy_sign")["verdict"] == C.HOLDS
@@ -226,6 +259,14 @@ def test_critical_damping_at_the_bound_is_decided_by_its_one_sided_limit():
     rows, _, _ = C.evaluate({"disk": _disk_fit(0.80, 0.78, False)})
     r = _row(rows, "ellipses_critical")
     assert r["verdict"] == C.FAILS and "±" in r["effects"][0].label
+
+
+def test_a_fit_names_its_noise_and_with_seeds_takes_their_degrees_of_freedom():
+    r = _row(C.evaluate({"disk": _disk_fit(1.0, 0.99, True)})[0], "ellipses_critical")
+    assert {e.noise_kind for e in r["effects"]} == {"fit standard error"} and all(e.dof == math.inf for e in r["effects"])
+    disk = with_seed_spread(_disk_fit(1.0, 0.99, True, seeds=(0, 1, 2)), ["corr_mu"])
+    r = _row(C.evaluate({"disk": disk})[0], "ellipses_critical")
+    assert {e.noise_kind for e in r["effects"]} == {"fit and seed standard error"} and all(e.dof == 2 for e in r["effects"])
 
 
 def _disk_flow(v_dev, xi, time_std=None):

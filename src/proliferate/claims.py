@@ -23,10 +23,10 @@ spread over a window's frames, a fit, half a bin).  A standard error between n s
 itself estimated from n values, so its ``k`` is Student's t quantile with n - 1 degrees
 of freedom at the one-sided level of two normal standard errors (97.7%): 4.53 for three
 seeds, 14.0 for two, 2.32 for ten (``critical``).  Two standard errors from three seeds
-would let a null effect pass one way or the other in 18% of cases instead of 4.6%.  The
-degrees of freedom are the fewest seeds' (``fewest_seeds``) less one, also for the
-difference of two such means, whose Welch degrees of freedom lie between n - 1 and
-2 (n - 1): conservative.  A claim holds if all its effects hold, does not hold
+would let a null effect pass one way or the other in 18% of cases instead of 4.6%.  Each
+noise carries its own degrees of freedom (``Noise``): the seeds behind that value less
+one; for a difference of two such means the fewer of the two (``combined``), where
+Welch's degrees of freedom lie between that and their sum: conservative.  A claim holds if all its effects hold, does not hold
 if any does not, and is otherwise not resolved.  A claim that uses a run outside the
 overlap criterion (``studies.overlap``) is not resolved, and says so.
 
@@ -79,6 +79,40 @@ class Effect:
         if self.value < -self.threshold * self.noise:
             return FAILS
         return OPEN
+
+
+@dataclasses.dataclass(frozen=True)
+class Noise:
+    """A noise estimate: its size, what it is, and how many degrees of freedom it was
+    estimated with (infinite for a spread over many frames, a fit or half a bin; n - 1
+    for a standard error between n seeds)."""
+    s: float  # NaN if unknown
+    kind: str
+    dof: float = math.inf
+
+
+NO_NOISE = Noise(math.nan, "none")
+
+
+def combined(*noises):
+    """The noise of a sum or difference of independent values: sizes in quadrature,
+    kinds named once each, and the fewest degrees of freedom (conservative: Welch's lie
+    between the fewest and their sum)."""
+    kinds = list(dict.fromkeys(n.kind for n in noises))
+    return Noise(math.hypot(*(n.s for n in noises)), " and ".join(kinds), min(n.dof for n in noises))
+
+
+def scaled(noise, factor):
+    """The noise of ``factor`` times a value."""
+    return dataclasses.replace(noise, s=abs(factor) * noise.s)
+
+
+def largest(noises):
+    """The largest of these noises, standing for each of them (an upper bound), with the
+    fewest degrees of freedom among them."""
+    noises = list(noises)
+    top = max(noises, key=lambda n: n.s)
+    return dataclasses.replace(top, dof=min(n.dof for n in noises))
 
 
 def _beyond(effects):
@@ -142,27 +176,31 @@ def _n_seeds(da):
     return int(np.isfinite(da).sum("seed")) if "seed" in da.dims else 1
 
 
+def _seed_error(std, n):
+    """The standard error of a mean of n seeds whose spread is ``std``."""
+    return Noise(float(std) / math.sqrt(n), "seed standard error", n - 1)
+
+
 def _value_and_noise(ds, name, shape, a_d):
-    """Seed mean of ``name`` at (shape, a_d) and its noise (see the module docstring)."""
+    """Seed mean of ``name`` at (shape, a_d) and its ``Noise`` (see the module docstring)."""
     da = ds[name].sel(shape=shape, a_d=a_d)
     mean = float(da.mean("seed", skipna=True)) if "seed" in da.dims else float(da)
     n = _n_seeds(da)
     if n >= 2 and f"{name}_seed_std" in ds:
-        return mean, float(ds[f"{name}_seed_std"].sel(shape=shape, a_d=a_d)) / math.sqrt(n), "seed standard error"
+        return mean, _seed_error(ds[f"{name}_seed_std"].sel(shape=shape, a_d=a_d), n)
     if f"{name}_time_std" in ds:
-        return mean, float(ds[f"{name}_time_std"].sel(shape=shape, a_d=a_d).mean("seed")), "time std of one run"
-    return mean, math.nan, "none"
+        return mean, Noise(float(ds[f"{name}_time_std"].sel(shape=shape, a_d=a_d).mean("seed")), "time std of one run")
+    return mean, NO_NOISE
 
 
 def _excess(channel, shape, a_d):
     """abs(sigma_xx)/abs(sigma_yy) - 1 at the centre, with its noise."""
-    r, s, kind = _value_and_noise(channel, "stress_anisotropy", shape, a_d)
-    if not np.isfinite(s):
-        sxx, sx, _ = _value_and_noise(channel, "sigma_xx", shape, a_d)
-        syy, sy, _ = _value_and_noise(channel, "sigma_yy", shape, a_d)
-        s = abs(r) * math.hypot(sx / sxx, sy / syy)
-        kind = "time std of one run"
-    return r - 1.0, s, kind
+    r, noise = _value_and_noise(channel, "stress_anisotropy", shape, a_d)
+    if not np.isfinite(noise.s):
+        sxx, nx = _value_and_noise(channel, "sigma_xx", shape, a_d)
+        syy, ny = _value_and_noise(channel, "sigma_yy", shape, a_d)
+        noise = Noise(abs(r) * math.hypot(nx.s / sxx, ny.s / syy), "time std of one run")
+    return r - 1.0, noise
 
 
 def _q(channel, shape, a_d):
@@ -179,8 +217,8 @@ def _aspects(ds, shape, name):
     return [float(a) for a in da["a_d"].values[ok.values]]
 
 
-def _effect(label, value, noise, kind):
-    return Effect(label, float(value), float(noise), kind)
+def _effect(label, value, noise):
+    return Effect(label, float(value), float(noise.s), noise.kind, noise.dof)
 
 
 def _fmt(x):
@@ -196,9 +234,9 @@ def _q_sign(agg):
         for a in _aspects(ch, shape, "Q_yy"):
             if abs(a - TRANSITION) < 1e-9:
                 continue
-            q, s, kind = _q(ch, shape, a)
+            q, n = _q(ch, shape, a)
             sign = 1.0 if a > TRANSITION else -1.0
-            effects.append(_effect(f"{shape} a_d={a:g}: Q_yy = {q:.3f} ± {s:.2g}", sign * q, s, kind))
+            effects.append(_effect(f"{shape} a_d={a:g}: Q_yy = {q:.3f} ± {n.s:.2g}", sign * q, n))
             runs.add(("channel", shape, a))
     return effects, runs, ""
 
@@ -208,8 +246,8 @@ def _prolate_rods_order(agg):
     effects, runs = [], set()
     for a in _aspects(ch, "rod", "Q_yy"):
         if a >= 4.0:
-            q, s, kind = _q(ch, "rod", a)
-            effects.append(_effect(f"a_d={a:g}: Q_yy = {q:.3f} ± {s:.2g} against 0.9", q - 0.9, s, kind))
+            q, n = _q(ch, "rod", a)
+            effects.append(_effect(f"a_d={a:g}: Q_yy = {q:.3f} ± {n.s:.2g} against 0.9", q - 0.9, n))
             runs.add(("channel", "rod", a))
     return effects, runs, "needs a_d >= 4"
 
@@ -221,11 +259,11 @@ def _ellipses_mirror(agg):
     for a in have:
         inverse = [b for b in have if abs(a * b - 1.0) < 1e-9 and b > 1.0]
         for b in inverse:
-            qa, sa, kind = _q(ch, "ellipse", a)
-            qb, sb, _ = _q(ch, "ellipse", b)
+            qa, na = _q(ch, "ellipse", a)
+            qb, nb = _q(ch, "ellipse", b)
             mismatch = abs(qa + qb)
             effects.append(_effect(f"Q_yy({a:g}) = {qa:.3f}, Q_yy({b:g}) = {qb:.3f}: |sum| = {mismatch:.3f} against 0.15",
-                                   0.15 - mismatch, math.hypot(sa, sb), kind))
+                                   0.15 - mismatch, combined(na, nb)))
             runs |= {("channel", "ellipse", a), ("channel", "ellipse", b)}
     return effects, runs, "needs a_d and 1/a_d in the grid"
 
@@ -235,10 +273,10 @@ def _oblate_rods_disordered(agg):
     effects, runs = [], set()
     for a in _aspects(ch, "rod", "Q_yy"):
         if a < 1.0 and a in _aspects(ch, "ellipse", "Q_yy"):
-            qr, sr, kind = _q(ch, "rod", a)
-            qe, se, _ = _q(ch, "ellipse", a)
+            qr, nr = _q(ch, "rod", a)
+            qe, ne = _q(ch, "ellipse", a)
             effects.append(_effect(f"a_d={a:g}: |Q_yy| rods {abs(qr):.3f}, ellipses {abs(qe):.3f}", abs(qe) - abs(qr),
-                                   math.hypot(sr, se), kind))
+                                   combined(nr, ne)))
             runs |= {("channel", "rod", a), ("channel", "ellipse", a)}
     return effects, runs, "needs oblate a_d < 1"
 
@@ -249,8 +287,8 @@ def _ellipse_oblate_excess(agg):
     if not aspects:
         return [], set(), "needs oblate a_d < 1"
     a = min(aspects)
-    e, s, kind = _excess(ch, "ellipse", a)
-    return ([_effect(f"a_d={a:g}: excess {e:+.1%} ± {s:.1%}, within 30% ± 10%", 0.10 - abs(e - 0.30), s, kind)],
+    e, n = _excess(ch, "ellipse", a)
+    return ([_effect(f"a_d={a:g}: excess {e:+.1%} ± {n.s:.1%}, within 30% ± 10%", 0.10 - abs(e - 0.30), n)],
             {("channel", "ellipse", a)}, "")
 
 
@@ -259,9 +297,9 @@ def _ellipse_prolate_excess(agg):
     effects, runs = [], set()
     for a in _aspects(ch, "ellipse", "sigma_xx"):
         if a > 1.0:
-            e, s, kind = _excess(ch, "ellipse", a)
+            e, n = _excess(ch, "ellipse", a)
             # inside [5%, 20%]: 10-15% with 5 points either side
-            effects.append(_effect(f"a_d={a:g}: excess {e:+.1%} ± {s:.1%}, within [5%, 20%]", 0.075 - abs(e - 0.125), s, kind))
+            effects.append(_effect(f"a_d={a:g}: excess {e:+.1%} ± {n.s:.1%}, within [5%, 20%]", 0.075 - abs(e - 0.125), n))
             runs.add(("channel", "ellipse", a))
     return effects, runs, "needs a_d > 1"
 
@@ -274,10 +312,10 @@ def _rods_fall_and_invert(agg):
     if not lo or not hi:
         return [], set(), "needs a_d in [2, 4) and a_d >= 4"
     a0, a1 = min(lo), max(hi)
-    e0, s0, kind = _excess(ch, "rod", a0)
-    e1, s1, _ = _excess(ch, "rod", a1)
-    return ([_effect(f"excess falls: {e0:+.1%} at {a0:g} to {e1:+.1%} at {a1:g}", e0 - e1, math.hypot(s0, s1), kind),
-             _effect(f"negative at a_d={a1:g}: {e1:+.1%} ± {s1:.1%}", -e1, s1, kind)],
+    e0, n0 = _excess(ch, "rod", a0)
+    e1, n1 = _excess(ch, "rod", a1)
+    return ([_effect(f"excess falls: {e0:+.1%} at {a0:g} to {e1:+.1%} at {a1:g}", e0 - e1, combined(n0, n1)),
+             _effect(f"negative at a_d={a1:g}: {e1:+.1%} ± {n1.s:.1%}", -e1, n1)],
             {("channel", "rod", a0), ("channel", "rod", a1)}, "")
 
 
@@ -292,13 +330,13 @@ def _rods_minimum_near_one(agg):
     # sigma_yy is nearly the same at every a_d, so the excess ratio stands for Figure 2's
     # |sigma_xx| normalised by the largest |sigma_yy|
     a_min = min(near, key=lambda a: _excess(ch, "rod", a)[0])
-    em, sm, kind = _excess(ch, "rod", a_min)
+    em, nm = _excess(ch, "rod", a_min)
     effects = []
     for b in (max(below), min(a for a in above if a > a_min) if any(a > a_min for a in above) else None):
         if b is None:
             continue
-        eb, sb, _ = _excess(ch, "rod", b)
-        effects.append(_effect(f"excess {eb:+.1%} at {b:g} against {em:+.1%} at {a_min:g}", eb - em, math.hypot(sb, sm), kind))
+        eb, nb = _excess(ch, "rod", b)
+        effects.append(_effect(f"excess {eb:+.1%} at {b:g} against {em:+.1%} at {a_min:g}", eb - em, combined(nb, nm)))
     return effects, {("channel", "rod", a) for a in (a_min, max(below), *above)}, ""
 
 
@@ -313,12 +351,12 @@ def _v_dev_min_near_two(agg):
         if not near:
             continue
         a2 = min(near, key=lambda a: abs(math.log(a / 2.0)))
-        v2, s2, kind = _value_and_noise(dk, "v_dev", shape, a2)
+        v2, n2 = _value_and_noise(dk, "v_dev", shape, a2)
         for b in have:
             if b == a2:
                 continue
-            vb, sb, _ = _value_and_noise(dk, "v_dev", shape, b)
-            effects.append(_effect(f"{shape}: v_dev {vb:.3f} at {b:g} against {v2:.3f} at {a2:g}", vb - v2, math.hypot(sb, s2), kind))
+            vb, nb = _value_and_noise(dk, "v_dev", shape, b)
+            effects.append(_effect(f"{shape}: v_dev {vb:.3f} at {b:g} against {v2:.3f} at {a2:g}", vb - v2, combined(nb, n2)))
             runs.add(("disk", shape, b))
         runs.add(("disk", shape, a2))
     return effects, runs, "needs a_d near 2"
@@ -331,9 +369,9 @@ def _v_dev_steeper_for_rods(agg):
         return [], set(), "needs two a_d for both shapes"
     effects = []
     for a in {both[0], both[-1]}:
-        vr, sr, kind = _value_and_noise(dk, "v_dev", "rod", a)
-        ve, se, _ = _value_and_noise(dk, "v_dev", "ellipse", a)
-        effects.append(_effect(f"a_d={a:g}: v_dev rods {vr:.3f}, ellipses {ve:.3f}", vr - ve, math.hypot(sr, se), kind))
+        vr, nr = _value_and_noise(dk, "v_dev", "rod", a)
+        ve, ne = _value_and_noise(dk, "v_dev", "ellipse", a)
+        effects.append(_effect(f"a_d={a:g}: v_dev rods {vr:.3f}, ellipses {ve:.3f}", vr - ve, combined(nr, ne)))
     return effects, {("disk", s, a) for s in ("rod", "ellipse") for a in (both[0], both[-1])}, ""
 
 
@@ -343,25 +381,27 @@ def _global_order(agg):
     aniso = [a for a in both if a >= 3.0 or a <= 1.0 / 3.0 + 1e-9] or [a for a in both if a >= 2.0 or a <= 0.5]
     effects = []
     for a in aniso:
-        xr_, sr, kind = _value_and_noise(dk, "xi_global", "rod", a)
-        xe, se, _ = _value_and_noise(dk, "xi_global", "ellipse", a)
-        effects.append(_effect(f"a_d={a:g}: xi ellipses {xe:.3f}, rods {xr_:.3f}", xe - xr_, math.hypot(sr, se), kind))
+        xr_, nr = _value_and_noise(dk, "xi_global", "rod", a)
+        xe, ne = _value_and_noise(dk, "xi_global", "ellipse", a)
+        effects.append(_effect(f"a_d={a:g}: xi ellipses {xe:.3f}, rods {xr_:.3f}", xe - xr_, combined(nr, ne)))
     return effects, {("disk", s, a) for s in ("rod", "ellipse") for a in aniso}, "needs anisotropic a_d"
 
 
 def _fit(dk, name, shape, a):
-    """A pooled-fit parameter and its noise: the larger of the fit's standard error and,
-    with two or more seeds, the standard error of the seeds' own fits.  For mu the fit's
-    error is the distance to the end of its profile interval, one-sided where the fit sits
-    at its bound mu = 1.  A zero fit error (a noiseless fit) is no estimate: NaN."""
+    """A pooled-fit parameter and its ``Noise``: the larger of the fit's standard error
+    and, with two or more seeds, the standard error of the seeds' own fits, held to the
+    seeds' degrees of freedom whichever is larger (conservative).  For mu the fit's error
+    is the distance to the end of its profile interval, one-sided where the fit sits at
+    its bound mu = 1.  A zero fit error (a noiseless fit) is no estimate: NaN."""
     v = float(dk[name].sel(shape=shape, a_d=a))
     e = float(dk[f"{name}_err"].sel(shape=shape, a_d=a))
     e = e if e > 0 else math.nan
     per_seed = name.replace("fit_", "corr_")
     n = _n_seeds(dk[per_seed].sel(shape=shape, a_d=a))
     if n >= 2 and f"{per_seed}_seed_std" in dk:
-        e = max(np.nan_to_num(e), float(dk[f"{per_seed}_seed_std"].sel(shape=shape, a_d=a)) / math.sqrt(n))
-    return v, e
+        seeds = _seed_error(dk[f"{per_seed}_seed_std"].sel(shape=shape, a_d=a), n)
+        return v, Noise(max(np.nan_to_num(e), seeds.s), "fit and seed standard error", seeds.dof)
+    return v, Noise(e, "fit standard error")
 
 
 def _ellipses_critical(agg):
@@ -369,10 +409,10 @@ def _ellipses_critical(agg):
     effects, runs = [], set()
     for a in _aspects(dk, "ellipse", "fit_mu"):
         if a >= 2.0 or a <= 0.5:
-            mu, e = _fit(dk, "fit_mu", "ellipse", a)
+            mu, n = _fit(dk, "fit_mu", "ellipse", a)
             at_bound = "fit_mu_at_bound" in dk and bool(dk["fit_mu_at_bound"].sel(shape="ellipse", a_d=a) == 1)
-            shown = f"mu = {mu:.3f} at its bound, - {e:.2g}" if at_bound else f"mu = {mu:.3f} ± {e:.2g}"
-            effects.append(_effect(f"a_d={a:g}: {shown} against 0.95", mu - 0.95, e, "fit and seed standard error"))
+            shown = f"mu = {mu:.3f} at its bound, - {n.s:.2g}" if at_bound else f"mu = {mu:.3f} ± {n.s:.2g}"
+            effects.append(_effect(f"a_d={a:g}: {shown} against 0.95", mu - 0.95, n))
             runs.add(("disk", "ellipse", a))
     return effects, runs, "needs anisotropic a_d"
 
@@ -384,13 +424,12 @@ def _ellipse_decay_grows(agg):
         return [], set(), "needs two a_d"
     iso = min(have, key=lambda a: abs(math.log(a / TRANSITION)))
     effects = []
-    w0, e0 = _fit(dk, "fit_omega", "ellipse", iso)
+    w0, n0 = _fit(dk, "fit_omega", "ellipse", iso)
     for a in have:
         if abs(math.log(a / TRANSITION)) > abs(math.log(iso / TRANSITION)) + 0.3 and abs(math.log(a)) >= math.log(2.0):
-            w, e = _fit(dk, "fit_omega", "ellipse", a)
+            w, n = _fit(dk, "fit_omega", "ellipse", a)
             # decay length 1/omega: compare omega (smaller omega, longer correlations)
-            effects.append(_effect(f"1/omega {1 / w:.2f} at {a:g} against {1 / w0:.2f} at {iso:g}", w0 - w,
-                                   math.hypot(e, e0), "fit and seed standard error"))
+            effects.append(_effect(f"1/omega {1 / w:.2f} at {a:g} against {1 / w0:.2f} at {iso:g}", w0 - w, combined(n, n0)))
     return effects, {("disk", "ellipse", a) for a in have}, "needs strongly anisotropic a_d"
 
 
@@ -406,13 +445,10 @@ def _rods_tip_side_peak(agg):
         mid = (angle > 45) & (angle < 80)
         k = int(np.argmin(np.where(mid, dens, np.inf)))
         n = _n_seeds(d.isel(angle=-1))
-        if n >= 2:
-            diff = (d.isel(angle=-1) - d.isel(angle=k))
-            s, kind = float(diff.std("seed", ddof=1)) / math.sqrt(n), "seed standard error"
-        else:
-            s, kind = math.nan, "none"
+        # the seeds' spread of the difference itself: the peak and the dip are measured on the same pairs
+        noise = _seed_error((d.isel(angle=-1) - d.isel(angle=k)).std("seed", ddof=1), n) if n >= 2 else NO_NOISE
         effects.append(_effect(f"a_d={a:g}: density {dens[-1]:.4f}/deg at {angle[-1]:g} deg against the dip {dens[k]:.4f} at {angle[k]:g}",
-                               dens[-1] - dens[k], s, kind))
+                               dens[-1] - dens[k], noise))
         runs.add(("disk", "rod", a))
     return effects, runs, "needs a_d < 2"
 
@@ -430,6 +466,9 @@ def _best_order(pk, shape, a):
     return float(pk["xi"].values[k]), int(n[k])
 
 
+HALF_BIN = Noise(0.025, "half an order bin")  # the margin of an argmax over order bins of 0.05
+
+
 def _prolate_rods_pack_at_order(agg):
     pk = agg["packing"]
     have = [a for a in _aspects(pk, "rod", "phi_mean") if a >= 4.0]
@@ -437,7 +476,7 @@ def _prolate_rods_pack_at_order(agg):
     for a in have:
         xi, n = _best_order(pk, "rod", a)
         # no error estimate for an argmax: the margin is one order bin (0.05)
-        effects.append(_effect(f"a_d={a:g}: densest at xi = {xi:.3f} ({n} boxes) against 0.8", xi - 0.8, 0.025, "half an order bin"))
+        effects.append(_effect(f"a_d={a:g}: densest at xi = {xi:.3f} ({n} boxes) against 0.8", xi - 0.8, HALF_BIN))
     return effects, {(g, "rod", a) for g in ("channel", "disk") for a in have}, "needs a_d >= 4"
 
 
@@ -451,9 +490,9 @@ def _channel_order_at_or_above_best_packing(agg):
             if a not in _aspects(ch, shape, "Q_yy"):
                 continue
             xi, n = _best_order(pk, shape, a)
-            q, s, kind = _q(ch, shape, a)
+            q, nq = _q(ch, shape, a)
             effects.append(_effect(f"{shape} a_d={a:g}: |Q_yy| {abs(q):.3f} against densest xi {xi:.3f}",
-                                   abs(q) - xi + 0.025, math.hypot(s, 0.025), kind + " and half an order bin"))
+                                   abs(q) - xi + HALF_BIN.s, combined(nq, HALF_BIN)))
             runs |= {("channel", shape, a), ("disk", shape, a)}
     return effects, runs, ""
 
@@ -466,9 +505,8 @@ def _lv(agg, name, shape, a):
     key = f"{name}_seed_std"
     n = int(lv.sizes.get("seed", 1))
     if key in lv and n >= 2:
-        s = float(lv[key].sel(shape=shape, a_d=a, subset="top1")) / math.sqrt(n)
-        return v, s, "seed standard error"
-    return v, math.nan, "none"
+        return v, _seed_error(lv[key].sel(shape=shape, a_d=a, subset="top1"), n)
+    return v, NO_NOISE
 
 
 def _ellipse_ratio_follows_ae(agg):
@@ -476,9 +514,9 @@ def _ellipse_ratio_follows_ae(agg):
     effects = []
     have = _aspects(lv, "ellipse", "velocity_ratio")
     for a in have:
-        r, s, kind = _lv(agg, "velocity_ratio", "ellipse", a)
+        r, n = _lv(agg, "velocity_ratio", "ellipse", a)
         ae = float(lv["a_e"].sel(a_d=a))
-        effects.append(_effect(f"a_d={a:g}: ratio {r:.2f}, a_e {ae:.2f}", 0.25 - abs(r / ae - 1.0), s / ae, kind))
+        effects.append(_effect(f"a_d={a:g}: ratio {r:.2f}, a_e {ae:.2f}", 0.25 - abs(r / ae - 1.0), scaled(n, 1.0 / ae)))
     return effects, {(g, "ellipse", a) for g in ("channel", "disk") for a in have}, ""
 
 
@@ -487,14 +525,14 @@ def _rod_ratio(agg):
     effects = []
     have = _aspects(lv, "rod", "velocity_ratio")
     for a in have:
-        r, s, kind = _lv(agg, "velocity_ratio", "rod", a)
+        r, n = _lv(agg, "velocity_ratio", "rod", a)
         ae = float(lv["a_e"].sel(a_d=a))
         dev = abs(math.log(r / ae))
-        s_log = s / r
+        n_log = scaled(n, 1.0 / r)  # the noise of log r
         if 1.0 < a < 4.0:
-            effects.append(_effect(f"a_d={a:g}: ratio {r:.2f}, a_e {ae:.2f} (within 25%?)", math.log(1.25) - dev, s_log, kind))
+            effects.append(_effect(f"a_d={a:g}: ratio {r:.2f}, a_e {ae:.2f} (within 25%?)", math.log(1.25) - dev, n_log))
         else:
-            effects.append(_effect(f"a_d={a:g}: ratio {r:.2f}, a_e {ae:.2f} (off by over 1.5x?)", dev - math.log(1.5), s_log, kind))
+            effects.append(_effect(f"a_d={a:g}: ratio {r:.2f}, a_e {ae:.2f} (off by over 1.5x?)", dev - math.log(1.5), n_log))
     return effects, {(g, "rod", a) for g in ("channel", "disk") for a in have}, ""
 
 
@@ -504,8 +542,8 @@ def _top_order_large(agg):
     for shape in ("rod", "ellipse"):
         have = _aspects(lv, shape, "local_order")
         for a in {a for a in have if a <= 0.5 or a >= 4.0}:
-            o, s, kind = _lv(agg, "local_order", shape, a)
-            effects.append(_effect(f"{shape} a_d={a:g}: top-1% order {o:.3f} against 0.95", o - 0.95, s, kind))
+            o, n = _lv(agg, "local_order", shape, a)
+            effects.append(_effect(f"{shape} a_d={a:g}: top-1% order {o:.3f} against 0.95", o - 0.95, n))
             runs |= {("channel", shape, a), ("disk", shape, a)}
     return effects, runs, "needs strongly oblate or prolate a_d"
 
@@ -523,12 +561,12 @@ def _ellipse_flux_flat_with_step(agg):
         f = [vals[a][0] for a in side]
         if len(f) >= 2:
             spread = (max(f) - min(f)) / np.mean(f)
-            s = max(vals[a][1] for a in side) / np.mean(f)
-            effects.append(_effect(f"{name}: flux {min(f):.2f}-{max(f):.2f}, spread {spread:.0%} under 25%", 0.25 - spread, s, vals[side[0]][2]))
+            noise = scaled(largest(vals[a][1] for a in side), 1.0 / np.mean(f))
+            effects.append(_effect(f"{name}: flux {min(f):.2f}-{max(f):.2f}, spread {spread:.0%} under 25%", 0.25 - spread, noise))
     fo, fp = np.mean([vals[a][0] for a in oblate]), np.mean([vals[a][0] for a in prolate])
-    s = max(vals[a][1] for a in have)
+    noise = scaled(largest(vals[a][1] for a in have), 1.0 / max(fo, fp))
     effects.append(_effect(f"step: oblate {fo:.2f} against prolate {fp:.2f}, over 25%", abs(fo - fp) / max(fo, fp) - 0.25,
-                           s / max(fo, fp), vals[have[0]][2]))
+                           noise))
     return effects, {(g, "ellipse", a) for g in ("channel", "disk") for a in have}, ""
 
 
@@ -538,9 +576,9 @@ def _rod_flux_suppressed(agg):
     ends = sorted({a for a in both if a <= 0.5 or a >= 4.0})
     effects = []
     for a in ends:
-        fr, sr, kind = _lv(agg, "viscous_flux", "rod", a)
-        fe, se, _ = _lv(agg, "viscous_flux", "ellipse", a)
-        effects.append(_effect(f"a_d={a:g}: flux rods {fr:.2f}, ellipses {fe:.2f}", fe - fr, math.hypot(sr, se), kind))
+        fr, nr = _lv(agg, "viscous_flux", "rod", a)
+        fe, ne = _lv(agg, "viscous_flux", "ellipse", a)
+        effects.append(_effect(f"a_d={a:g}: flux rods {fr:.2f}, ellipses {fe:.2f}", fe - fr, combined(nr, ne)))
     return effects, {(g, s, a) for g in ("channel", "disk") for s in ("rod", "ellipse") for a in ends}, "needs strongly oblate or prolate a_d"
 
 
@@ -676,10 +714,9 @@ def breaches(overlap, geometry, shape, a_d):
 
 
 def fewest_seeds(agg):
-    """The fewest seeds behind any value of the aggregates that carry a seed spread: the
-    degrees of freedom of every seed standard error are taken from it (conservative
-    where one point has fewer seeds than the rest; a fit's error is held to it too when
-    the fit's own error is the larger)."""
+    """The fewest seeds behind any value of the aggregates that carry a seed spread (the
+    report's header names its threshold; each effect holds its own seeds' degrees of
+    freedom, ``Noise.dof``)."""
     counts = []
     for ds in agg.values():
         for name in ds.data_vars:
@@ -702,7 +739,6 @@ def evaluate(agg):
     flagged = flagged_runs(agg["overlap"]) if "overlap" in agg else set()
     drifting = drifting_runs(agg)
     have = _shapes_run(agg)
-    seed_dof = fewest_seeds(agg) - 1
     rows = []
     for claim in CLAIMS:
         missing = [s for s in claim.shapes if s not in have]
@@ -712,9 +748,6 @@ def evaluate(agg):
             effects, runs, note = [], set(), f"aggregate missing: {err}"
         if missing:
             effects, runs, note = [], set(), f"no {' or '.join(missing)} runs in this grid"
-        for e in effects:
-            if "seed standard error" in e.noise_kind and seed_dof >= 1:  # one seed: no seed error in it
-                e.dof = seed_dof
         result = Result(claim, effects, {(g, s, float(a)) for g, s, a in runs}, note)
         verdict, reason = result.verdict_and_reason(flagged, drifting)
         rows.append({"claim": claim, "verdict": verdict, "reason": reason, "effects": effects})
