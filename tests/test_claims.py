@@ -84,12 +84,16 @@ def test_with_three_seeds_a_three_error_effect_is_not_resolved_and_the_row_says_
     assert r["verdict"] == C.HOLDS and "beyond 4.53 s" in r["reason"]
 
 
-def test_the_fewest_seeds_behind_a_value_set_the_degrees_of_freedom():
+def test_the_header_names_the_threshold_of_every_seed_count_the_values_have():
     ch = _channel(_q_sign)
-    assert C.fewest_seeds({"channel": ch}) == 3
+    assert C.seed_counts({"channel": ch}) == [3]
+    assert "4.53 s with 3 seeds." in C.report_markdown({"channel": ch})
     ch["Q_yy"].loc[dict(shape="rod", a_d=2.0, seed=2)] = np.nan  # one run lost
-    assert C.fewest_seeds({"channel": with_seed_spread(ch, ["Q_yy"])}) == 2
-    assert C.fewest_seeds({"channel": _channel(_q_sign, seeds=(0,))}) == 1
+    ch = with_seed_spread(ch, ["Q_yy"])
+    assert C.seed_counts({"channel": ch}) == [3, 2]
+    assert "4.53 s with 3 seeds, 14 s with 2 (each effect with its own values' seeds)." in C.report_markdown({"channel": ch})
+    one = _channel(_q_sign, seeds=(0,))
+    assert C.seed_counts({"channel": one}) == [1] and "seeds - 1 degrees of freedom." in C.report_markdown({"channel": one})
 
 
 def test_a_lost_run_lowers_the_degrees_of_freedom_only_of_the_effects_that_use_it():
