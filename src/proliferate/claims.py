@@ -26,8 +26,8 @@ seeds, 14.0 for two, 2.32 for ten (``critical``).  Two standard errors from thre
 would let a null effect pass one way or the other in 18% of cases instead of 4.6%.  Each
 noise carries its own degrees of freedom (``Noise``): the seeds behind that value less
 one; for a difference of two such means the fewer of the two (``combined``), where
-Welch's degrees of freedom lie between that and their sum: conservative.  A claim holds if all its effects hold, does not hold
-if any does not, and is otherwise not resolved.  A claim that uses a run outside the
+Welch's degrees of freedom lie between that and their sum: conservative.  A claim holds
+if all its effects hold, does not hold if any does not, and is otherwise not resolved.  A claim that uses a run outside the
 overlap criterion (``studies.overlap``) is not resolved, and says so.
 
 ``evaluate(aggregates)`` returns the rows and the runs that decided a "not resolved"
@@ -234,9 +234,9 @@ def _q_sign(agg):
         for a in _aspects(ch, shape, "Q_yy"):
             if abs(a - TRANSITION) < 1e-9:
                 continue
-            q, n = _q(ch, shape, a)
+            q, err = _q(ch, shape, a)
             sign = 1.0 if a > TRANSITION else -1.0
-            effects.append(_effect(f"{shape} a_d={a:g}: Q_yy = {q:.3f} ± {n.s:.2g}", sign * q, n))
+            effects.append(_effect(f"{shape} a_d={a:g}: Q_yy = {q:.3f} ± {err.s:.2g}", sign * q, err))
             runs.add(("channel", shape, a))
     return effects, runs, ""
 
@@ -246,8 +246,8 @@ def _prolate_rods_order(agg):
     effects, runs = [], set()
     for a in _aspects(ch, "rod", "Q_yy"):
         if a >= 4.0:
-            q, n = _q(ch, "rod", a)
-            effects.append(_effect(f"a_d={a:g}: Q_yy = {q:.3f} ± {n.s:.2g} against 0.9", q - 0.9, n))
+            q, err = _q(ch, "rod", a)
+            effects.append(_effect(f"a_d={a:g}: Q_yy = {q:.3f} ± {err.s:.2g} against 0.9", q - 0.9, err))
             runs.add(("channel", "rod", a))
     return effects, runs, "needs a_d >= 4"
 
@@ -287,8 +287,8 @@ def _ellipse_oblate_excess(agg):
     if not aspects:
         return [], set(), "needs oblate a_d < 1"
     a = min(aspects)
-    e, n = _excess(ch, "ellipse", a)
-    return ([_effect(f"a_d={a:g}: excess {e:+.1%} ± {n.s:.1%}, within 30% ± 10%", 0.10 - abs(e - 0.30), n)],
+    e, err = _excess(ch, "ellipse", a)
+    return ([_effect(f"a_d={a:g}: excess {e:+.1%} ± {err.s:.1%}, within 30% ± 10%", 0.10 - abs(e - 0.30), err)],
             {("channel", "ellipse", a)}, "")
 
 
@@ -297,9 +297,9 @@ def _ellipse_prolate_excess(agg):
     effects, runs = [], set()
     for a in _aspects(ch, "ellipse", "sigma_xx"):
         if a > 1.0:
-            e, n = _excess(ch, "ellipse", a)
+            e, err = _excess(ch, "ellipse", a)
             # inside [5%, 20%]: 10-15% with 5 points either side
-            effects.append(_effect(f"a_d={a:g}: excess {e:+.1%} ± {n.s:.1%}, within [5%, 20%]", 0.075 - abs(e - 0.125), n))
+            effects.append(_effect(f"a_d={a:g}: excess {e:+.1%} ± {err.s:.1%}, within [5%, 20%]", 0.075 - abs(e - 0.125), err))
             runs.add(("channel", "ellipse", a))
     return effects, runs, "needs a_d > 1"
 
@@ -409,10 +409,10 @@ def _ellipses_critical(agg):
     effects, runs = [], set()
     for a in _aspects(dk, "ellipse", "fit_mu"):
         if a >= 2.0 or a <= 0.5:
-            mu, n = _fit(dk, "fit_mu", "ellipse", a)
+            mu, err = _fit(dk, "fit_mu", "ellipse", a)
             at_bound = "fit_mu_at_bound" in dk and bool(dk["fit_mu_at_bound"].sel(shape="ellipse", a_d=a) == 1)
-            shown = f"mu = {mu:.3f} at its bound, - {n.s:.2g}" if at_bound else f"mu = {mu:.3f} ± {n.s:.2g}"
-            effects.append(_effect(f"a_d={a:g}: {shown} against 0.95", mu - 0.95, n))
+            shown = f"mu = {mu:.3f} at its bound, - {err.s:.2g}" if at_bound else f"mu = {mu:.3f} ± {err.s:.2g}"
+            effects.append(_effect(f"a_d={a:g}: {shown} against 0.95", mu - 0.95, err))
             runs.add(("disk", "ellipse", a))
     return effects, runs, "needs anisotropic a_d"
 
@@ -424,12 +424,12 @@ def _ellipse_decay_grows(agg):
         return [], set(), "needs two a_d"
     iso = min(have, key=lambda a: abs(math.log(a / TRANSITION)))
     effects = []
-    w0, n0 = _fit(dk, "fit_omega", "ellipse", iso)
+    w0, err0 = _fit(dk, "fit_omega", "ellipse", iso)
     for a in have:
         if abs(math.log(a / TRANSITION)) > abs(math.log(iso / TRANSITION)) + 0.3 and abs(math.log(a)) >= math.log(2.0):
-            w, n = _fit(dk, "fit_omega", "ellipse", a)
+            w, err = _fit(dk, "fit_omega", "ellipse", a)
             # decay length 1/omega: compare omega (smaller omega, longer correlations)
-            effects.append(_effect(f"1/omega {1 / w:.2f} at {a:g} against {1 / w0:.2f} at {iso:g}", w0 - w, combined(n, n0)))
+            effects.append(_effect(f"1/omega {1 / w:.2f} at {a:g} against {1 / w0:.2f} at {iso:g}", w0 - w, combined(err, err0)))
     return effects, {("disk", "ellipse", a) for a in have}, "needs strongly anisotropic a_d"
 
 
@@ -514,9 +514,9 @@ def _ellipse_ratio_follows_ae(agg):
     effects = []
     have = _aspects(lv, "ellipse", "velocity_ratio")
     for a in have:
-        r, n = _lv(agg, "velocity_ratio", "ellipse", a)
+        r, err = _lv(agg, "velocity_ratio", "ellipse", a)
         ae = float(lv["a_e"].sel(a_d=a))
-        effects.append(_effect(f"a_d={a:g}: ratio {r:.2f}, a_e {ae:.2f}", 0.25 - abs(r / ae - 1.0), scaled(n, 1.0 / ae)))
+        effects.append(_effect(f"a_d={a:g}: ratio {r:.2f}, a_e {ae:.2f}", 0.25 - abs(r / ae - 1.0), scaled(err, 1.0 / ae)))
     return effects, {(g, "ellipse", a) for g in ("channel", "disk") for a in have}, ""
 
 
@@ -525,14 +525,14 @@ def _rod_ratio(agg):
     effects = []
     have = _aspects(lv, "rod", "velocity_ratio")
     for a in have:
-        r, n = _lv(agg, "velocity_ratio", "rod", a)
+        r, err = _lv(agg, "velocity_ratio", "rod", a)
         ae = float(lv["a_e"].sel(a_d=a))
         dev = abs(math.log(r / ae))
-        n_log = scaled(n, 1.0 / r)  # the noise of log r
+        err_log = scaled(err, 1.0 / r)  # the noise of log r
         if 1.0 < a < 4.0:
-            effects.append(_effect(f"a_d={a:g}: ratio {r:.2f}, a_e {ae:.2f} (within 25%?)", math.log(1.25) - dev, n_log))
+            effects.append(_effect(f"a_d={a:g}: ratio {r:.2f}, a_e {ae:.2f} (within 25%?)", math.log(1.25) - dev, err_log))
         else:
-            effects.append(_effect(f"a_d={a:g}: ratio {r:.2f}, a_e {ae:.2f} (off by over 1.5x?)", dev - math.log(1.5), n_log))
+            effects.append(_effect(f"a_d={a:g}: ratio {r:.2f}, a_e {ae:.2f} (off by over 1.5x?)", dev - math.log(1.5), err_log))
     return effects, {(g, "rod", a) for g in ("channel", "disk") for a in have}, ""
 
 
@@ -542,8 +542,8 @@ def _top_order_large(agg):
     for shape in ("rod", "ellipse"):
         have = _aspects(lv, shape, "local_order")
         for a in {a for a in have if a <= 0.5 or a >= 4.0}:
-            o, n = _lv(agg, "local_order", shape, a)
-            effects.append(_effect(f"{shape} a_d={a:g}: top-1% order {o:.3f} against 0.95", o - 0.95, n))
+            o, err = _lv(agg, "local_order", shape, a)
+            effects.append(_effect(f"{shape} a_d={a:g}: top-1% order {o:.3f} against 0.95", o - 0.95, err))
             runs |= {("channel", shape, a), ("disk", shape, a)}
     return effects, runs, "needs strongly oblate or prolate a_d"
 
