@@ -489,7 +489,7 @@ def _channel_order_at_or_above_best_packing(agg):
                 continue  # the paper: not for oblate rods
             if a not in _aspects(ch, shape, "Q_yy"):
                 continue
-            xi, n = _best_order(pk, shape, a)
+            xi, _ = _best_order(pk, shape, a)
             q, nq = _q(ch, shape, a)
             effects.append(_effect(f"{shape} a_d={a:g}: |Q_yy| {abs(q):.3f} against densest xi {xi:.3f}",
                                    abs(q) - xi + HALF_BIN.s, combined(nq, HALF_BIN)))
