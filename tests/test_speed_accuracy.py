@@ -182,6 +182,33 @@ def test_window_table_counts_particles_per_window_of_a_partial_run(tmp_path):
     assert ds.attrs["complete"] == 1 and ds["Q_yy"].dims == ("window_end",)
 
 
+def test_paper_window_states_each_starts_statistics_as_the_workflows_studies_give_them(tmp_path):
+    """tests/bench/paper_window.py's window statistics: one row per start inside the run,
+    Q_yy and the stress anisotropy as the channel study's time means, the overlaps as the
+    overlap study's (the numbers the workflow aggregates)."""
+    import importlib.util
+    import os
+
+    from proliferate.io import read_trajectory
+    from proliferate.studies import channel, overlap
+
+    path = os.path.join(os.path.dirname(__file__), "bench", "paper_window.py")
+    spec = importlib.util.spec_from_file_location("paper_window", path)
+    pw = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(pw)
+    out = str(tmp_path / "c.nc")
+    Run(dict(SCENE, t_end=2.0), out).run()
+    traj = read_trajectory(out)
+    rows = [r for r in pw.window_statistics(traj, [1.0, 5.0, None], band=2.0) if r.startswith("| ") and r[2].isdigit()]
+    assert len(rows) == 1 and rows[0].startswith("| 1 |")  # t = 5 is past the run's end
+    cells = [c.strip() for c in rows[0].strip("|").split("|")]
+    ch, ov = channel.study(traj, 1.0, 2.0), overlap.study(traj, 1.0, 2.0)
+    assert cells[2] == f"{float(ch['Q_yy_mean']):.3f} +- {float(ch['Q_yy_std']):.3f}"
+    assert float(cells[3]) == pytest.approx(float(ch["sigma_xx_mean"]) / float(ch["sigma_yy_mean"]), abs=5e-4)
+    assert float(cells[4]) == pytest.approx(float(ov["overlap_median"]), abs=5e-5)
+    assert cells[-1] == ("yes" if int(ov["overlap_ok"]) else "**no**")
+
+
 def test_a_window_without_a_value_has_not_settled_and_a_reference_without_one_is_skipped():
     from proliferate.speed_accuracy.window import settled
 

@@ -1,14 +1,19 @@
 """The statistics window of a scene, measured on its own run (issue 11 item 6:
 ``config/paper.yaml``'s window at its own scale): windowed Q_yy and stress anisotropy
 (channel) or v_dev and global order (disk), and the particle count, with the steady
-state's start where the run is complete (``proliferate.speed_accuracy.window``).
+state's start where the run is complete (``proliferate.speed_accuracy.window``).  For a
+complete run also the statistics over the steady window, from the measured start and from
+the start its config file names (``analysis.steady_state_from`` of config/paper.yaml):
+the channel's Q_yy and stress anisotropy (``studies.channel``) and, for either domain,
+the overlaps against the criterion (``studies.overlap``), so that a window's choice shows
+what it does to the numbers and whether the contacts stay valid at this scale.
 
 Each argument is a trajectory FILE.nc.  Where FILE.nc does not exist yet but FILE.nc.parts
 does (a run of tests/bench/paper_scale.py still going, or stopped between segments), the
 frames checkpointed so far are read through ``Run.write_partial``, with the config from
 the YAML file beside it that paper_scale.py wrote (``<stem without _seed0>.yaml``).
 
-Run: python tests/bench/paper_window.py OUT.md RUN.nc [RUN.nc ...]   [--span 2] [--band BAND]
+Run: python tests/bench/paper_window.py OUT.md RUN.nc [RUN.nc ...]   [--span 2] [--band BAND] [--start T]
      (BAND: the centre band's half width, default the config's analysis.centre_band of
      config/paper.yaml, 6)
 """
@@ -24,6 +29,7 @@ from proliferate.config import validate
 from proliferate.engine.simulation import Run
 from proliferate.io import read_trajectory
 from proliferate.speed_accuracy.window import settled, steady_from, window_table
+from proliferate.studies import channel, overlap
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 
@@ -41,7 +47,7 @@ def load(path, tmp):
     return read_trajectory(dest)
 
 
-def section(path, traj, span, band):
+def section(path, traj, span, band, configured_start=None):
     t_last = float(traj.time[-1])
     ends = np.arange(span, t_last + 1e-9, span)  # windows that do not overlap: none settles by sharing frames
     ds = window_table(traj, ends, span, band)
@@ -63,7 +69,33 @@ def section(path, traj, span, band):
             cells.append(f"{v:.3f}" + (f" +- {s:.3f}" if np.isfinite(s) else ""))
         mark = "reference" if k == len(ok) - 1 else ("yes" if ok[k] else "no")
         lines.append(f"| {end:g} | {ds['n_particles'].values[k]:.0f} | " + " | ".join(cells) + f" | {mark} |")
+    if traj.complete and start is not None:
+        lines += window_statistics(traj, [start, configured_start], band)
     return "\n".join(lines) + "\n"
+
+
+def window_statistics(traj, starts, band):
+    """Rows of the steady window's statistics from each start inside the run (channel
+    observables for a channel run, and the overlaps against the criterion)."""
+    t_last = float(traj.time[-1])
+    starts = sorted(t for t in set(starts) if t is not None and t < t_last)
+    is_channel = traj.config["geometry"] == "channel"
+    head = ["from t", "frames"] + (["Q_yy", "stress_anisotropy"] if is_channel else []) + \
+        ["overlap median [W]", "95th percentile [W]", "largest settled [W]", "largest, newborn partner [W]", "within criterion"]
+    lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+    for t0 in starts:
+        ov = overlap.study(traj, t0, band)
+        cells = [f"{t0:g}", f"{int(ov['n_frames'])}"]
+        if is_channel:
+            ch = channel.study(traj, t0, band)
+            cells += [f"{float(ch['Q_yy_mean']):.3f} +- {float(ch['Q_yy_std']):.3f}",
+                      f"{float(ch['sigma_xx_mean']) / float(ch['sigma_yy_mean']):.3f}"]
+        cells += [f"{float(ov[k]):.4f}" for k in ("overlap_median", "overlap_p95", "overlap_max_settled", "overlap_max_newborn")]
+        cells.append("yes" if int(ov["overlap_ok"]) else "**no**")
+        lines.append("| " + " | ".join(cells) + " |")
+    return ["", f"Statistics of the window from each start to t = {t_last:g} (centre band {band:g}; "
+            f"overlap criterion: median <= {overlap.MEDIAN_BOUND:g} W at the centre, largest <= {overlap.LARGEST_BOUND:g} W "
+            "between settled particles; `studies.channel`, `studies.overlap`):", ""] + lines
 
 
 def main():
@@ -71,13 +103,16 @@ def main():
     ap.add_argument("out", help="OUT.md")
     ap.add_argument("runs", nargs="+", help="RUN.nc (or a paper_scale.py run still going: RUN.nc.parts)")
     ap.add_argument("--span", type=float, default=2.0, help="window length")
+    ap.add_argument("--start", type=float, default=None,
+                    help="a second start of the statistics window (default: config/paper.yaml's analysis.steady_state_from)")
     ap.add_argument("--band", type=float, default=None,
                     help="the centre band's half width (default: config/paper.yaml's analysis.centre_band)")
     args = ap.parse_args()
     span, band, out, runs = args.span, args.band, args.out, args.runs
+    with open(os.path.join(ROOT, "config", "paper.yaml")) as fh:
+        analysis = yaml.safe_load(fh)["analysis"]
     if band is None:
-        with open(os.path.join(ROOT, "config", "paper.yaml")) as fh:
-            band = float(yaml.safe_load(fh)["analysis"]["centre_band"])
+        band = float(analysis["centre_band"])
     parts = ["<!-- generated by tests/bench/paper_window.py; do not edit -->", "",
              "Where each run becomes steady (`proliferate.speed_accuracy.window`: a window has settled when each "
              "quantity is within 2 sqrt(s^2 + s_last^2) of the last window's, s the spread over the window's frames, "
@@ -85,7 +120,8 @@ def main():
              "not complete).", ""]
     with tempfile.TemporaryDirectory() as tmp:
         for path in runs:
-            parts.append(section(path, load(path, tmp), span, band))
+            start = args.start if args.start is not None else float(analysis["steady_state_from"])
+            parts.append(section(path, load(path, tmp), span, band, start))
     with open(out, "w") as fh:
         fh.write("\n".join(parts))
     print("\n".join(parts))
