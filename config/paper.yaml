@@ -14,13 +14,14 @@ grid:
   geometry: [channel, disk]
   seeds: [0, 1, 2, 3, 4]
 simulation:
-  # Window estimated, not yet measured at this scale: a colony of area ~6 (4 founders)
-  # fills area A at t ~ ln(A/6)/Lambda (Lambda = 0.684): the default channel (600) at
-  # 6.7, measured steady from 10 (scene-size study, docs/speed_accuracy.md), so 3.3 after
-  # filling; here the channel (4000) fills at 9.5 and the disk (7854) at 10.5, hence
-  # statistics from 14 and 8 lifetimes of them. To be measured at this scale with
-  # tests/bench/paper_window.py once the paper-scale runs end (docs/speed_accuracy.md,
-  # "Where a run becomes steady"; the same rule puts the default scale's start at 8-10).
+  # Window measured at this scale on one scene (session 23, docs/paper_window_rods.md,
+  # tests/bench/paper_window.py): rods of a_d 2 in this channel filled by t = 10 (~2,950
+  # rods; estimate ln(4000/6)/Lambda = 9.5, Lambda = 0.684) and were steady from t = 10
+  # to the end, with Q_yy and the stress anisotropy the same from 10 as from 14 (the table
+  # there). The disk (area 7854) fills later, near 10.5, and is not measured at this
+  # scale; ellipses neither. Statistics from 12 keep the 2 time units of margin that the
+  # default scale keeps (docs/speed_accuracy.md, "Where a run becomes steady"), and the
+  # claims report marks a run whose window drifts.
   t_end: 22.0
   # central pressure ~11x (channel) and ~5.6x (disk) the default channel's: contacts
   # stiffened by the same factor keep the overlaps as small (proliferate.stiffness)
@@ -33,7 +34,7 @@ simulation:
   channel_length: 100.0
   disk_radius: 50.0
 analysis:
-  steady_state_from: 14.0
+  steady_state_from: 12.0  # measured on the rod channel at a_d 2 (steady from 10), plus 2 (comment above)
   centre_band: 6.0
 animation:
   every: 4

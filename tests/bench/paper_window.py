@@ -3,7 +3,7 @@
 (channel) or v_dev and global order (disk), and the particle count, with the steady
 state's start where the run is complete (``proliferate.speed_accuracy.window``).  For a
 complete run also the statistics over the steady window, from the measured start and from
-the start its config file names (``analysis.steady_state_from`` of config/paper.yaml):
+each ``--start`` (default: ``analysis.steady_state_from`` of config/paper.yaml):
 the channel's Q_yy and stress anisotropy (``studies.channel``) and, for either domain,
 the overlaps against the criterion (``studies.overlap``), so that a window's choice shows
 what it does to the numbers and whether the contacts stay valid at this scale.
@@ -13,7 +13,7 @@ does (a run of tests/bench/paper_scale.py still going, or stopped between segmen
 frames checkpointed so far are read through ``Run.write_partial``, with the config from
 the YAML file beside it that paper_scale.py wrote (``<stem without _seed0>.yaml``).
 
-Run: python tests/bench/paper_window.py OUT.md RUN.nc [RUN.nc ...]   [--span 2] [--band BAND] [--start T]
+Run: python tests/bench/paper_window.py OUT.md RUN.nc [RUN.nc ...]   [--span 2] [--band BAND] [--start T ...]
      (BAND: the centre band's half width, default the config's analysis.centre_band of
      config/paper.yaml, 6)
 """
@@ -47,7 +47,7 @@ def load(path, tmp):
     return read_trajectory(dest)
 
 
-def section(path, traj, span, band, configured_start=None):
+def section(path, traj, span, band, other_starts=()):
     t_last = float(traj.time[-1])
     ends = np.arange(span, t_last + 1e-9, span)  # windows that do not overlap: none settles by sharing frames
     ds = window_table(traj, ends, span, band)
@@ -70,7 +70,7 @@ def section(path, traj, span, band, configured_start=None):
         mark = "reference" if k == len(ok) - 1 else ("yes" if ok[k] else "no")
         lines.append(f"| {end:g} | {ds['n_particles'].values[k]:.0f} | " + " | ".join(cells) + f" | {mark} |")
     if traj.complete and start is not None:
-        lines += window_statistics(traj, [start, configured_start], band)
+        lines += window_statistics(traj, [start, *other_starts], band)
     return "\n".join(lines) + "\n"
 
 
@@ -103,8 +103,8 @@ def main():
     ap.add_argument("out", help="OUT.md")
     ap.add_argument("runs", nargs="+", help="RUN.nc (or a paper_scale.py run still going: RUN.nc.parts)")
     ap.add_argument("--span", type=float, default=2.0, help="window length")
-    ap.add_argument("--start", type=float, default=None,
-                    help="a second start of the statistics window (default: config/paper.yaml's analysis.steady_state_from)")
+    ap.add_argument("--start", type=float, action="append",
+                    help="another start of the statistics window, repeatable (default: config/paper.yaml's analysis.steady_state_from)")
     ap.add_argument("--band", type=float, default=None,
                     help="the centre band's half width (default: config/paper.yaml's analysis.centre_band)")
     args = ap.parse_args()
@@ -120,8 +120,8 @@ def main():
              "not complete).", ""]
     with tempfile.TemporaryDirectory() as tmp:
         for path in runs:
-            start = args.start if args.start is not None else float(analysis["steady_state_from"])
-            parts.append(section(path, load(path, tmp), span, band, start))
+            starts = args.start or [float(analysis["steady_state_from"])]
+            parts.append(section(path, load(path, tmp), span, band, starts))
     with open(out, "w") as fh:
         fh.write("\n".join(parts))
     print("\n".join(parts))
