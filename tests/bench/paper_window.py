@@ -95,7 +95,8 @@ def window_statistics(traj, starts, band):
         lines.append("| " + " | ".join(cells) + " |")
     return ["", f"Statistics of the window from each start to t = {t_last:g} (centre band {band:g}; "
             f"overlap criterion: median <= {overlap.MEDIAN_BOUND:g} W at the centre, largest <= {overlap.LARGEST_BOUND:g} W "
-            "between settled particles; `studies.channel`, `studies.overlap`):", ""] + lines
+            "between settled particles, with a partner just born at most that plus the birth protrusion (`newborn_bound`), "
+            "no deep contact; `studies.channel`, `studies.overlap`):", ""] + lines
 
 
 def main():
