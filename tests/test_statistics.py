@@ -203,6 +203,28 @@ def test_local_velocity_statistics_pool_runs_and_make_figure5(runs, tmp_path):
         local_velocity_statistics(runs[("rod", "disk")], t_min=3.5, lag=0.123)
 
 
+def test_local_velocity_aggregate_counts_the_seeds_behind_each_point_for_the_claims(runs, tmp_path):
+    """The pooled file has no seed axis: a point with a lost run must say it has fewer
+    seeds, and the claims' error there must take that count's degrees of freedom."""
+    from proliferate import claims
+
+    paths = []
+    for shape, seeds in (("rod", (1, 2, 3)), ("ellipse", (1, 2))):  # an ellipse seed lost
+        ds = local_velocity_statistics(runs[(shape, "channel")], t_min=3.5, lag=0.1, k=6)
+        for seed in seeds:
+            p = str(tmp_path / f"lv_{shape}_{seed}.nc")
+            ds.assign_attrs(seed=seed).to_netcdf(p)
+            paths.append(p)
+    agg = aggregate_local_velocity(paths)
+    assert agg.sizes["seed"] == 3  # the sketches' axis: the grid's seeds
+    counts = agg["velocity_ratio_n_seeds"].sel(subset="top1", a_d=2.0)
+    assert int(counts.sel(shape="rod")) == 3 and int(counts.sel(shape="ellipse")) == 2
+    for shape, dof in (("rod", 2), ("ellipse", 1)):
+        value, noise = claims._lv({"local_velocity": agg}, "velocity_ratio", shape, 2.0)
+        assert value == float(agg["velocity_ratio"].sel(shape=shape, a_d=2.0, subset="top1"))
+        assert noise.dof == dof
+
+
 def test_animation_has_one_frame_per_picked_frame(runs, tmp_path):
     from PIL import Image
 

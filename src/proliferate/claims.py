@@ -500,12 +500,17 @@ def _channel_order_at_or_above_best_packing(agg):
 # -- Figure 5 -------------------------------------------------------------------------
 
 def _lv(agg, name, shape, a):
+    """Seed-pooled local-velocity statistic of the top 1% and its Noise, with the
+    degrees of freedom of the seeds behind that point (``{name}_n_seeds``); an aggregate
+    written before that variable existed falls back to the grid's seed count."""
     lv = agg["local_velocity"]
-    v = float(lv[name].sel(shape=shape, a_d=a, subset="top1"))
+    at = dict(shape=shape, a_d=a, subset="top1")
+    v = float(lv[name].sel(at))
     key = f"{name}_seed_std"
-    n = int(lv.sizes.get("seed", 1))
+    count = f"{name}_n_seeds"
+    n = int(lv[count].sel(at)) if count in lv else int(lv.sizes.get("seed", 1))
     if key in lv and n >= 2:
-        return v, _seed_error(lv[key].sel(shape=shape, a_d=a, subset="top1"), n)
+        return v, _seed_error(lv[key].sel(at), n)
     return v, NO_NOISE
 
 

@@ -216,9 +216,14 @@ def aggregate_local_velocity(paths, low=0.10, top=0.01):
     # the same statistics seed by seed (geometries pooled), for their spread
     per_seed = _tail_statistics_grid(ds, ("geometry",), names, subsets, mean_g, low, top)
     for name in names[:-1]:
-        spread = seed_spread(xr.DataArray(per_seed[name], dims=("shape", "a_d", "seed", "subset")))
+        values = xr.DataArray(per_seed[name], dims=("shape", "a_d", "seed", "subset"))
+        spread = seed_spread(values)
         agg[f"{name}_seed_std"] = (("shape", "a_d", "subset"), spread.values,
                                    {"units": "1", "long_name": f"spread between seeds of {name} (each seed's runs pooled; NaN with one seed)"})
+        # the pooled file has no seed axis, so the seeds behind each point (fewer than
+        # the grid's where a run was lost) are recorded for the error's degrees of freedom
+        agg[f"{name}_n_seeds"] = (("shape", "a_d", "subset"), np.isfinite(values).sum("seed").values.astype(np.int64),
+                                  {"units": "1", "long_name": f"seeds with a finite {name} (those behind {name}_seed_std)"})
     for key in ("x", "y", "vx", "vy", "theta", "length", "local_order", "width", "corner_radius"):
         agg[f"sketch_{key}"] = ds[f"sketch_{key}"]
     agg.attrs.update(ds.attrs)
