@@ -184,8 +184,9 @@ def test_window_table_counts_particles_per_window_of_a_partial_run(tmp_path):
 
 def test_paper_window_states_each_starts_statistics_as_the_workflows_studies_give_them(tmp_path):
     """tests/bench/paper_window.py's window statistics: one row per start inside the run,
-    Q_yy and the stress anisotropy as the channel study's time means, the overlaps as the
-    overlap study's (the numbers the workflow aggregates)."""
+    Q_yy and the stress anisotropy as the channel study's time means (v_dev and the
+    global order as the disk study's), the overlaps as the overlap study's (the numbers
+    the workflow aggregates)."""
     import importlib.util
     import os
 
@@ -207,6 +208,18 @@ def test_paper_window_states_each_starts_statistics_as_the_workflows_studies_giv
     assert float(cells[3]) == pytest.approx(float(ch["sigma_xx_mean"]) / float(ch["sigma_yy_mean"]), abs=5e-4)
     assert float(cells[4]) == pytest.approx(float(ov["overlap_median"]), abs=5e-5)
     assert cells[-1] == ("yes" if int(ov["overlap_ok"]) else "**no**")
+    # a disk run: v_dev and the global order as the disk study's time means
+    from proliferate.studies import disk
+
+    out = str(tmp_path / "d.nc")
+    Run(dict(SCENE, geometry="disk", disk_radius=5.0, t_end=2.0), out).run()
+    traj = read_trajectory(out)
+    rows = [r for r in pw.window_statistics(traj, [1.0], band=2.0) if r.startswith("| ") and r[2].isdigit()]
+    cells = [c.strip() for c in rows[0].strip("|").split("|")]
+    dk, ov = disk.study(traj, 1.0), overlap.study(traj, 1.0, 2.0)
+    assert cells[2] == f"{float(dk['v_dev']):.3f} +- {float(dk['v_dev_time_std']):.3f}"
+    assert cells[3] == f"{float(dk['xi_global']):.3f} +- {float(dk['xi_global_time_std']):.3f}"
+    assert float(cells[4]) == pytest.approx(float(ov["overlap_median"]), abs=5e-5)
 
 
 def test_a_window_without_a_value_has_not_settled_and_a_reference_without_one_is_skipped():

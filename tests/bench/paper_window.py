@@ -4,7 +4,8 @@
 state's start where the run is complete (``proliferate.speed_accuracy.window``).  For a
 complete run also the statistics over the steady window, from the measured start and from
 each ``--start`` (default: ``analysis.steady_state_from`` of config/paper.yaml):
-the channel's Q_yy and stress anisotropy (``studies.channel``) and, for either domain,
+the channel's Q_yy and stress anisotropy (``studies.channel``) or the disk's v_dev and
+global order (``studies.disk``) and, for either domain,
 the overlaps against the criterion (``studies.overlap``), so that a window's choice shows
 what it does to the numbers and whether the contacts stay valid at this scale.
 
@@ -29,7 +30,7 @@ from proliferate.config import validate
 from proliferate.engine.simulation import Run
 from proliferate.io import read_trajectory
 from proliferate.speed_accuracy.window import settled, steady_from, window_table
-from proliferate.studies import channel, overlap
+from proliferate.studies import channel, disk, overlap
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 
@@ -74,13 +75,18 @@ def section(path, traj, span, band, other_starts=()):
     return "\n".join(lines) + "\n"
 
 
+def _mean_and_spread(ds, name, spread):
+    return f"{float(ds[name]):.3f} +- {float(ds[spread]):.3f}"
+
+
 def window_statistics(traj, starts, band):
-    """Rows of the steady window's statistics from each start inside the run (channel
-    observables for a channel run, and the overlaps against the criterion)."""
+    """Rows of the steady window's statistics from each start inside the run (the
+    channel's Q_yy and stress anisotropy, or the disk's v_dev and global order, as the
+    workflow's studies give them; and the overlaps against the criterion)."""
     t_last = float(traj.time[-1])
     starts = sorted(t for t in set(starts) if t is not None and t < t_last)
     is_channel = traj.config["geometry"] == "channel"
-    head = ["from t", "frames"] + (["Q_yy", "stress_anisotropy"] if is_channel else []) + \
+    head = ["from t", "frames"] + (["Q_yy", "stress_anisotropy"] if is_channel else ["v_dev", "xi_global"]) + \
         ["overlap median [W]", "95th percentile [W]", "largest settled [W]", "largest, newborn partner [W]", "within criterion"]
     lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
     for t0 in starts:
@@ -88,15 +94,18 @@ def window_statistics(traj, starts, band):
         cells = [f"{t0:g}", f"{int(ov['n_frames'])}"]
         if is_channel:
             ch = channel.study(traj, t0, band)
-            cells += [f"{float(ch['Q_yy_mean']):.3f} +- {float(ch['Q_yy_std']):.3f}",
+            cells += [_mean_and_spread(ch, "Q_yy_mean", "Q_yy_std"),
                       f"{float(ch['sigma_xx_mean']) / float(ch['sigma_yy_mean']):.3f}"]
+        else:
+            dk = disk.study(traj, t0)
+            cells += [_mean_and_spread(dk, "v_dev", "v_dev_time_std"), _mean_and_spread(dk, "xi_global", "xi_global_time_std")]
         cells += [f"{float(ov[k]):.4f}" for k in ("overlap_median", "overlap_p95", "overlap_max_settled", "overlap_max_newborn")]
         cells.append("yes" if int(ov["overlap_ok"]) else "**no**")
         lines.append("| " + " | ".join(cells) + " |")
     return ["", f"Statistics of the window from each start to t = {t_last:g} (centre band {band:g}; "
             f"overlap criterion: median <= {overlap.MEDIAN_BOUND:g} W at the centre, largest <= {overlap.LARGEST_BOUND:g} W "
             "between settled particles, with a partner just born at most that plus the birth protrusion (`newborn_bound`), "
-            "no deep contact; `studies.channel`, `studies.overlap`):", ""] + lines
+            "no deep contact; `studies.channel`, `studies.disk`, `studies.overlap`; +- the spread over the window's frames):", ""] + lines
 
 
 def main():
