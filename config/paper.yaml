@@ -18,8 +18,9 @@ simulation:
   # tests/bench/paper_window.py): rods of a_d 2 in this channel filled by t = 10 (~2,950
   # rods; estimate ln(4000/6)/Lambda = 9.5, Lambda = 0.684) and were steady from t = 10
   # to the end, with Q_yy and the stress anisotropy the same from 10 as from 14 (the table
-  # there). The disk (area 7854) fills later, near 10.5, and is not measured at this
-  # scale; ellipses neither. Statistics from 12 keep the 2 time units of margin that the
+  # there). Rods of a_d 2 in this disk (area 7854, ~5,750 rods) were steady from t = 10
+  # too (session 24, same file), with v_dev and the global order the same from 10 as from
+  # 14. No ellipse scene is measured at this scale. Statistics from 12 keep the 2 time units of margin that the
   # default scale keeps (docs/speed_accuracy.md, "Where a run becomes steady"), and the
   # claims report marks a run whose window drifts.
   t_end: 22.0
@@ -34,7 +35,7 @@ simulation:
   channel_length: 100.0
   disk_radius: 50.0
 analysis:
-  steady_state_from: 12.0  # measured on the rod channel at a_d 2 (steady from 10), plus 2 (comment above)
+  steady_state_from: 12.0  # measured on the rods at a_d 2, channel and disk (both steady from 10), plus 2 (comment above)
   centre_band: 6.0
 animation:
   every: 4

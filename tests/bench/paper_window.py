@@ -57,7 +57,8 @@ def section(path, traj, span, band, other_starts=()):
     cfg = traj.config
     extent = "complete" if traj.complete else f"partial, to t = {t_last:g} of {cfg['t_end']:g}"
     head = f"### {os.path.basename(path)}: {cfg['shape']} a_d {cfg['aspect']:g}, {cfg['geometry']}, {extent}"
-    lines = [head, "", f"Windows (end - {span:g}, end]; centre band |y| < {band:g}. "
+    where = f"centre band |y| < {band:g}" if cfg["geometry"] == "channel" else "the whole disk"
+    lines = [head, "", f"Windows (end - {span:g}, end]; {where}. "
              f"Steady from: **{start if start is not None else 'not decided'}** ({why}).", "",
              "| window end | particles | " + " | ".join(names) + " | settled |",
              "|---|---|" + "---|" * len(names) + "---|"]
@@ -102,7 +103,8 @@ def window_statistics(traj, starts, band):
         cells += [f"{float(ov[k]):.4f}" for k in ("overlap_median", "overlap_p95", "overlap_max_settled", "overlap_max_newborn")]
         cells.append("yes" if int(ov["overlap_ok"]) else "**no**")
         lines.append("| " + " | ".join(cells) + " |")
-    return ["", f"Statistics of the window from each start to t = {t_last:g} (centre band {band:g}; "
+    where = f"centre band {band:g}" if is_channel else f"overlap median within {band:g} of the centre"
+    return ["", f"Statistics of the window from each start to t = {t_last:g} ({where}; "
             f"overlap criterion: median <= {overlap.MEDIAN_BOUND:g} W at the centre, largest <= {overlap.LARGEST_BOUND:g} W "
             "between settled particles, with a partner just born at most that plus the birth protrusion (`newborn_bound`), "
             "no deep contact; `studies.channel`, `studies.disk`, `studies.overlap`; +- the spread over the window's frames):", ""] + lines
