@@ -51,10 +51,14 @@ def aggregate_runs(paths, by_geometry=False):
     return ds
 
 
+def seed_count(da):
+    """How many seeds have a finite value, per point."""
+    return np.isfinite(da).sum("seed")
+
+
 def seed_spread(da):
     """Standard deviation between seeds (ddof = 1; NaN with fewer than two finite)."""
-    n = np.isfinite(da).sum("seed")
-    return da.std("seed", skipna=True, ddof=1).where(n >= 2)
+    return da.std("seed", skipna=True, ddof=1).where(seed_count(da) >= 2)
 
 
 def with_seed_spread(ds, names=None):
@@ -222,7 +226,7 @@ def aggregate_local_velocity(paths, low=0.10, top=0.01):
                                    {"units": "1", "long_name": f"spread between seeds of {name} (each seed's runs pooled; NaN with one seed)"})
         # the pooled file has no seed axis, so the seeds behind each point (fewer than
         # the grid's where a run was lost) are recorded for the error's degrees of freedom
-        agg[f"{name}_n_seeds"] = (("shape", "a_d", "subset"), np.isfinite(values).sum("seed").values.astype(np.int64),
+        agg[f"{name}_n_seeds"] = (("shape", "a_d", "subset"), seed_count(values).values.astype(np.int64),
                                   {"units": "1", "long_name": f"seeds with a finite {name} (those behind {name}_seed_std)"})
     for key in ("x", "y", "vx", "vy", "theta", "length", "local_order", "width", "corner_radius"):
         agg[f"sketch_{key}"] = ds[f"sketch_{key}"]
