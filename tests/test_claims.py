@@ -222,10 +222,18 @@ def test_with_several_seeds_only_a_drift_they_share_marks_a_run():
     for seeds, marked in (([1.4, 0.3, 0.3], False),  # one seed's excursion: mean 0.67
                           ([1.6, -1.5, 1.4], False),  # large, but of both signs: mean 0.5
                           ([3.0, -0.6, 2.4], False),  # mean 1.6, but within twice its error (1.11)
-                          ([-1.2, -1.6, -1.3], True)):  # losing order in every seed
+                          # session 22's ellipse disk at a_d 4: mean -1.11 +- 0.41, 2.7 errors, short of
+                          # Student's t (4.53 with three seeds); run to t = 30 each seed fluctuates, no trend
+                          ([-1.91, -0.58, -0.85], False),
+                          ([-1.2, -1.6, -1.3], True)):  # losing order in every seed: 11 errors
         drift[rods2] = seeds
         ch["Q_yy_drift"] = (("shape", "a_d", "seed"), drift.copy())
         assert (("channel", "rod", 2.0) in C.drifting_runs({"channel": ch})) == marked, seeds
+    two = ch.isel(seed=[0, 1]).copy()  # two seeds: held to Student's t with one degree of freedom (14.0)
+    two["Q_yy_drift"][rods2 + (slice(None),)] = [-1.30, -1.36]  # mean -1.33 +- 0.03: 44 errors
+    assert ("channel", "rod", 2.0) in C.drifting_runs({"channel": two})
+    two["Q_yy_drift"][rods2 + (slice(None),)] = [-1.1, -2.1]  # mean -1.6 +- 0.5: beyond 2, short of 14
+    assert ("channel", "rod", 2.0) not in C.drifting_runs({"channel": two})
     one = ch.isel(seed=[0]).copy()
     one["Q_yy_drift"] = (("shape", "a_d", "seed"), np.full((2, len(ASPECTS), 1), 0.3))
     one["Q_yy_drift"][rods2 + (0,)] = -1.4  # one seed: its halves disagree, whichever way

@@ -666,7 +666,11 @@ def drifting_runs(agg):
     window, whose time spread then understates the error.  With several seeds the claims'
     noise is the error between seeds, which a slow fluctuation is inside of (its sign
     differs from seed to seed); what the seeds do not average away is a drift they share:
-    the seeds' mean drift beyond 1 and beyond twice its standard error."""
+    the seeds' mean drift beyond 1 and beyond ``critical(n - 1)`` standard errors, the
+    Student's t that every other error between seeds is held to (4.53 for three seeds).
+    Twice the error let a null drift through in 18% of scenes with three seeds: the ellipse
+    disk at a_d 4 (drifts -1.91, -0.58, -0.85) was marked so, and run to t = 30 each seed
+    fluctuates slowly with no trend (docs/ellipse_disk_ad4_seeds_long.md)."""
     out = {}
     for geometry in ("channel", "disk"):
         ds = agg.get(geometry)
@@ -684,7 +688,7 @@ def drifting_runs(agg):
                         drifts, text = abs(mean) > 1.0, f"{name[:-len('_drift')]} {mean:+.2f}"
                     else:
                         err = float(v.std(ddof=1)) / math.sqrt(len(v))
-                        drifts = abs(mean) > 1.0 and abs(mean) > SIGMAS * err
+                        drifts = abs(mean) > 1.0 and abs(mean) > critical(len(v) - 1) * err
                         text = f"{name[:-len('_drift')]} {mean:+.2f} ± {err:.2f}, mean of {len(v)} seeds"
                     if drifts:
                         key = (geometry, str(s), float(a))
@@ -815,8 +819,9 @@ def report_markdown(agg, grid_note="", source="`snakemake` (rule `claims`, `prol
               "2 sqrt(s1^2 + s2^2) (s: each half's spread over its frames) drifts, and a claim that uses such a run "
               "is not resolved (`channel.*_drift`, `disk.*_drift`, signed; docs/speed_accuracy.md, *Where a run "
               "becomes steady*). With several seeds a scene drifts when the seeds' mean drift is beyond 1 and beyond "
-              "twice its standard error: a fluctuation slower than the window has a different sign in each seed and "
-              "is inside the error between seeds that the claims then use.",
+              "as many of its standard errors as a seed error is held to above (Student's t with seeds - 1 degrees "
+              "of freedom): a fluctuation slower than the window has a different sign in each seed and is inside "
+              "the error between seeds that the claims then use.",
               "Runs not steady: " + ("; ".join(_run_label(r, drifting[r]) for r in sorted(drifting))
                                     or "none") + "."]
     lines += ["", "## Claims", "", "| figure | the paper | tested here | verdict | why | measured | from |", "|---|---|---|---|---|---|---|"]

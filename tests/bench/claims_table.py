@@ -3,8 +3,8 @@
 Run: python tests/bench/claims_table.py OUT.md LABEL=AGGREGATES_DIR[=twice] [...]
 (each AGGREGATES_DIR a workflow's results/aggregates; session 17: docs/claims_seeds.md, one
 seed against two).  A column ending ``=twice`` holds seed errors to twice themselves, the
-rule before session 22, instead of Student's t (``proliferate.claims.critical``), to show
-what the rule changes.  ``verdict_table`` also writes tests/bench/window_choice.py's table.
+rule before session 22 (the drift check's until session 24), instead of Student's t
+(``proliferate.claims.critical``), to show what the rule changes.  ``verdict_table`` also writes tests/bench/window_choice.py's table.
 """
 import argparse
 import contextlib
@@ -59,7 +59,8 @@ def main():
         with twice:
             results.append(evaluate(load(paths))[0])
         described.append(f"{label}: `{folder}`"
-                         + (" with seed errors held to twice themselves (the rule before session 22)" if rule else ""))
+                         + (" with seed errors held to twice themselves, in the claims and the drift check"
+                            " (the rule before session 22; the drift check's until session 24)" if rule else ""))
     intro = ("The claims report's verdicts on each set of aggregates (`proliferate.claims.evaluate` at this code): "
              + "; ".join(described) + ".")
     with open(args.out, "w") as fh:
