@@ -5,7 +5,9 @@ test_engine_run.py's thread-count test and the fingerprints of tests/hash_trajec
 
 import numpy as np
 import pytest
+from numba import prange
 
+from proliferate._numba import jit
 from proliferate.analysis.pairs import contact_model
 from proliferate.engine import dynamics as D
 from proliferate.engine import neighbours as N
@@ -91,3 +93,45 @@ def test_no_twin_reaches_a_parallel_kernel():
     assert g["velocities"] is not D.velocities and not is_parallel(g["velocities"])
     assert D.advance.py_func.__globals__["velocities"] is D.velocities  # the module itself untouched
     assert is_parallel(D.velocities) and is_parallel(D._pair_kernel)
+
+
+@jit()
+def _law_of_the_kernel():
+    return 1.0
+
+
+@jit()
+def _law_of_the_twin():
+    return 2.0
+
+
+toy_law = _law_of_the_kernel
+
+
+@jit(parallel=True, twin_globals={"toy_law": _law_of_the_twin})
+def _toy_kernel(n):
+    acc = np.zeros(n)
+    for i in prange(n):
+        acc[i] = toy_law()
+    return acc.sum()
+
+
+def test_a_twin_takes_the_kernels_twin_globals_and_the_kernel_keeps_its_own():
+    from proliferate._numba import serial_twin
+    assert _toy_kernel(3) == 3.0
+    assert serial_twin(_toy_kernel)(3) == 6.0
+    assert _toy_kernel.py_func.__globals__["toy_law"] is _law_of_the_kernel  # the module untouched
+
+
+def test_the_pair_kernels_twin_inlines_the_pair_law_and_the_parallel_kernel_calls_it():
+    """The parallel pair kernel compiles in every process, so it calls each pair law; its
+    cached twin, which runs every workflow simulation, inlines them (1.1x per pair for
+    rods and ellipses alike, same results to the bit: the first test here)."""
+    from proliferate.shapes import ellipse, kernels, rod
+    assert D._pair_kernel.py_func.__globals__["pair_law"] is kernels.pair
+    assert serial._pair_kernel.py_func.__globals__["pair_law"] is kernels.pair_inlined
+    for law in (kernels.pair_inlined, rod.pair_inlined, ellipse.pair_inlined):
+        assert law.targetoptions.get("inline") == "always"
+    for law in (rod.pair, ellipse.pair):  # called, so each compiles once and is cached
+        assert law.targetoptions.get("inline", "never") == "never"
+        assert law.py_func is {rod.pair: rod.pair_inlined, ellipse.pair: ellipse.pair_inlined}[law].py_func

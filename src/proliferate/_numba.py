@@ -39,20 +39,23 @@ if CACHE:
     numba.config.CACHE_DIR = os.path.join(_base, source_hash())
 
 
-def jit(*args, calls_parallel=False, **kwargs):
+def jit(*args, calls_parallel=False, twin_globals=None, **kwargs):
     """``numba.njit`` with the project's cache policy (see the module docstring).  The
     dispatcher records ``calls_parallel``, so that ``serial_twin`` knows which kernels
-    need twins."""
+    need twins, and ``twin_globals``: names whose value the serial twin takes instead of
+    the kernel's (e.g. an inlined variant of a callee, which only a cached twin can
+    afford to compile)."""
     cacheable = CACHE and not kwargs.get("parallel", False) and not calls_parallel
     kwargs.setdefault("cache", cacheable)
     if args and callable(args[0]):
-        return _marked(numba.njit(*args, **kwargs), calls_parallel)
+        return _marked(numba.njit(*args, **kwargs), calls_parallel, twin_globals)
     decorate = numba.njit(*args, **kwargs)
-    return lambda f: _marked(decorate(f), calls_parallel)
+    return lambda f: _marked(decorate(f), calls_parallel, twin_globals)
 
 
-def _marked(dispatcher, calls_parallel):
+def _marked(dispatcher, calls_parallel, twin_globals=None):
     dispatcher.calls_parallel = calls_parallel
+    dispatcher.twin_globals = dict(twin_globals or {})
     return dispatcher
 
 
@@ -69,13 +72,14 @@ def serial_twin(kernel):
     """A cached serial copy of a parallel kernel, or of a kernel that calls one: its Python
     function compiled without ``parallel`` (``prange`` runs as ``range``), whose calls to
     such kernels go to their twins (its globals are a copy of the original's with the
-    twins in their place).  Each pair and each particle is computed by the same arithmetic
-    in the same order, so a twin's results are the original's to the bit; it loads from
-    the cache instead of compiling in every process (``engine.serial``)."""
+    twins in their place, and the kernel's ``twin_globals`` over them).  Each pair and each
+    particle is computed by the same arithmetic in the same order, so a twin's results are
+    the original's to the bit; it loads from the cache instead of compiling in every
+    process (``engine.serial``)."""
     if kernel in _TWINS:
         return _TWINS[kernel]
     f = kernel.py_func
-    scope = dict(f.__globals__)
+    scope = dict(f.__globals__, **getattr(kernel, "twin_globals", {}))
     copy = types.FunctionType(f.__code__, scope, f.__name__, f.__defaults__, f.__closure__)
     copy.__qualname__, copy.__module__, copy.__doc__ = f.__qualname__, f.__module__, f.__doc__
     twin = _TWINS[kernel] = jit()(copy)

@@ -61,6 +61,11 @@ def _bodies_kernel(n, shape, a_d, width, rc, friction, g, th, L, c, s, hx, hy, r
 # of a prange loop to arrays unpacked from a named tuple of many arrays (seen here:
 # eight fields unpacked at once, all writes gone).  Records stop at these wrappers.
 
+# The pair law of one candidate pair: a call in the parallel pair kernel, which is never
+# cached and so compiles in every process; inlined in its serial twin, which is cached and
+# runs every workflow simulation (``twin_globals``; ``shapes.kernels.pair_inlined``).
+pair_law = shape_kernels.pair
+
 @jit(calls_parallel=True)
 def particle_bodies(n, m, g, th, w):
     """Length, axis, the pair kernel's half-extents, bounding radius, mobilities."""
@@ -68,7 +73,7 @@ def particle_bodies(n, m, g, th, w):
                      w.L, w.c, w.s, w.hx, w.hy, w.rb, w.mut, w.mur)
 
 
-@jit(parallel=True)
+@jit(parallel=True, twin_globals={"pair_law": shape_kernels.pair_inlined})
 def _pair_kernel(n, shape, rc, stiffness, smoothing, x, y, c, s, hx, hy, first, pj, pdx, listed, rb, period):
     npairs = first[n]
     out = np.zeros((npairs, 8))
@@ -91,7 +96,7 @@ def _pair_kernel(n, shape, rc, stiffness, smoothing, x, y, c, s, hx, hy, first, 
                     if not near:
                         continue  # kind stays PAIR_NONE
                 xj = x[j] + shift
-                fx, fy, ti, tj, cx, cy, h, k = shape_kernels.pair(
+                fx, fy, ti, tj, cx, cy, h, k = pair_law(
                     shape, x[i], y[i], c[i], s[i], hx[i], hy[i],
                     xj, y[j], c[j], s[j], hx[j], hy[j], rc, stiffness, smoothing, roots, entering,
                 )

@@ -16,7 +16,12 @@ about 1.1x (session 20, whole runs side by side, ``tests/bench/serial_engine.py`
 disk at a_d 2 0.60x the CPU with the compilation counted, ellipse channel at a_d 2 0.87x,
 rod channel at a_d 0.75 1.07x; on dense frames the rod pair kernel 1.06x, the cell list
 1.25x; the rods' gap is not explained), so over the default grid the rods break about
-even and the ellipses save the compilation (docs/default_run_cost.md)."""
+even and the ellipses save the compilation (docs/default_run_cost.md).
+
+Since session 25 the twin of the pair kernel inlines the pair law, which the parallel
+kernel calls (``dynamics.pair_law``, ``_numba.jit(twin_globals=...)``): the same
+arithmetic, 1.09-1.14x less CPU for whole default runs of both shapes, 20 s more to
+compile once (docs/ellipse_speed.md)."""
 
 from .._numba import serial_twin
 from . import dynamics as D

@@ -24,6 +24,21 @@ def pair(shape, x1, y1, c1, s1, hx1, hy1, x2, y2, c2, s2, hx2, hy2, rc, stiffnes
 
 
 @jit(inline="always")
+def pair_inlined(shape, x1, y1, c1, s1, hx1, hy1, x2, y2, c2, s2, hx2, hy2, rc, stiffness, smoothing, roots, entering):
+    """:func:`pair` with the pair law inlined into the caller instead of called: the same
+    arithmetic, so the same results to the bit, and 1.1-1.3x faster per pair (the call
+    passes 17 arguments and returns an 8-tuple per candidate pair).  For cached callers
+    only: the serial twin of the engine's pair kernel (``engine.dynamics._pair_kernel``);
+    the parallel kernel, compiled in every process, would compile the whole ellipse
+    chain with it (57 s, not 17; docs/ellipse_speed.md, session 19)."""
+    if shape == rod.CODE:
+        return rod.pair_inlined(x1, y1, c1, s1, hx1, hy1, x2, y2, c2, s2, hx2, hy2, rc, stiffness, smoothing, roots,
+                                entering)
+    return ellipse.pair_inlined(x1, y1, c1, s1, hx1, hy1, x2, y2, c2, s2, hx2, hy2, rc, stiffness, smoothing, roots,
+                                entering)
+
+
+@jit(inline="always")
 def wall_side(shape, side, xi, yi, ci, si, hx, hy, rc, stiffness, wall_x):
     """(touching, force magnitude, lever x, lever y, measure) against one flat wall."""
     if shape == rod.CODE:

@@ -72,6 +72,11 @@ def pair(x1, y1, c1, s1, hx1, hy1, x2, y2, c2, s2, hx2, hy2, rc, stiffness, smoo
     return fx, fy, t1, t2, cx, cy, h, kind
 
 
+# the same law, inlined into its caller (``shapes.kernels.pair_inlined``): never called from
+# Python, so never compiled, or cached, on its own
+pair_inlined = jit(inline="always")(pair.py_func)
+
+
 @jit()
 def pair_energy(x1, y1, c1, s1, hx1, hy1, x2, y2, c2, s2, hx2, hy2, rc, stiffness, roots, entering):
     """Hertz potential of the pair (its gradient is ``pair`` with the closest rule)."""
