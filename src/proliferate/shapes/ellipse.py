@@ -67,9 +67,9 @@ def pair(x1, y1, c1, s1, a1, b1, x2, y2, c2, s2, a2, b2, rc, stiffness, smoothin
     return fx, fy, t1, t2, cx, cy, h, kind
 
 
-# the same law, inlined into its caller (``shapes.kernels.pair_inlined``): never called from
-# Python, so never compiled, or cached, on its own
-pair_inlined = jit(inline="always")(pair.py_func)
+# the same law, inlined into its caller (``shapes.kernels.pair_inlined``); not cached on its
+# own, where it would share ``pair``'s cache files (same function, same line)
+pair_inlined = jit(inline="always", cache=False)(pair.py_func)
 
 
 @jit()
