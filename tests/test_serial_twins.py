@@ -125,8 +125,9 @@ def test_a_twin_takes_the_kernels_twin_globals_and_the_kernel_keeps_its_own():
 
 def test_the_pair_kernels_twin_inlines_the_pair_law_and_the_parallel_kernel_calls_it():
     """The parallel pair kernel compiles in every process, so it calls each pair law; its
-    cached twin, which runs every workflow simulation, inlines them (1.1x per pair for
-    rods and ellipses alike, same results to the bit: the first test here)."""
+    cached twin, which runs every workflow simulation, inlines them (whole default runs
+    1.09-1.14x less CPU, docs/run_revisions_inline.json; same results to the bit: the
+    first test here)."""
     from proliferate.shapes import ellipse, kernels, rod
     assert D._pair_kernel.py_func.__globals__["pair_law"] is kernels.pair
     assert serial._pair_kernel.py_func.__globals__["pair_law"] is kernels.pair_inlined

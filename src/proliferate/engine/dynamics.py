@@ -66,6 +66,7 @@ def _bodies_kernel(n, shape, a_d, width, rc, friction, g, th, L, c, s, hx, hy, r
 # runs every workflow simulation (``twin_globals``; ``shapes.kernels.pair_inlined``).
 pair_law = shape_kernels.pair
 
+
 @jit(calls_parallel=True)
 def particle_bodies(n, m, g, th, w):
     """Length, axis, the pair kernel's half-extents, bounding radius, mobilities."""

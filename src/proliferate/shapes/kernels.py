@@ -26,8 +26,9 @@ def pair(shape, x1, y1, c1, s1, hx1, hy1, x2, y2, c2, s2, hx2, hy2, rc, stiffnes
 @jit(inline="always")
 def pair_inlined(shape, x1, y1, c1, s1, hx1, hy1, x2, y2, c2, s2, hx2, hy2, rc, stiffness, smoothing, roots, entering):
     """:func:`pair` with the pair law inlined into the caller instead of called: the same
-    arithmetic, so the same results to the bit, and 1.1-1.3x faster per pair (the call
-    passes 17 arguments and returns an 8-tuple per candidate pair).  For cached callers
+    arithmetic, so the same results to the bit, without a call that passes 17 arguments
+    and returns an 8-tuple per candidate pair (whole default runs 1.09-1.14x less CPU,
+    docs/run_revisions_inline.json).  For cached callers
     only: the serial twin of the engine's pair kernel (``engine.dynamics._pair_kernel``);
     the parallel kernel, compiled in every process, would compile the whole ellipse
     chain with it (57 s, not 17; docs/ellipse_speed.md, session 19)."""
