@@ -687,9 +687,9 @@ def drifting_runs(agg):
                     if len(v) == 1:
                         drifts, text = abs(mean) > 1.0, f"{name[:-len('_drift')]} {mean:+.2f}"
                     else:
-                        err = float(v.std(ddof=1)) / math.sqrt(len(v))
-                        drifts = abs(mean) > 1.0 and abs(mean) > critical(len(v) - 1) * err
-                        text = f"{name[:-len('_drift')]} {mean:+.2f} ± {err:.2f}, mean of {len(v)} seeds"
+                        err = _seed_error(v.std(ddof=1), len(v))
+                        drifts = abs(mean) > 1.0 and abs(mean) > critical(err.dof) * err.s
+                        text = f"{name[:-len('_drift')]} {mean:+.2f} ± {err.s:.2f}, mean of {len(v)} seeds"
                     if drifts:
                         key = (geometry, str(s), float(a))
                         out[key] = f"{out[key]}, {text}" if key in out else text
