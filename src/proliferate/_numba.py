@@ -59,6 +59,13 @@ def _marked(dispatcher, calls_parallel, twin_globals=None):
     return dispatcher
 
 
+def inlined(kernel):
+    """The same law as ``kernel``, compiled to be inlined into its callers (a serial twin's
+    ``twin_globals``).  Not cached on its own: it would share ``kernel``'s cache files (same
+    function, same line), and inlined code is compiled into its caller's cache anyway."""
+    return jit(inline="always", cache=False)(kernel.py_func)
+
+
 def is_parallel(obj):
     """Whether ``obj`` is a kernel that runs in parallel or calls one (never cached)."""
     return isinstance(obj, Dispatcher) and bool(

@@ -43,6 +43,8 @@ import numpy as np
 import xarray as xr
 from scipy import stats
 
+from .seeds import seed_count
+
 HOLDS, FAILS, OPEN = "holds", "does not hold", "not resolved"
 SIGMAS = 2.0
 LEVEL = float(stats.norm.cdf(SIGMAS))  # one-sided level of SIGMAS normal standard errors
@@ -173,7 +175,8 @@ class Claim:
 # -- reading the aggregates ---------------------------------------------------------
 
 def _n_seeds(da):
-    return int(np.isfinite(da).sum("seed")) if "seed" in da.dims else 1
+    """Seeds with a finite value at one point (1 for a value without a seed axis)."""
+    return int(seed_count(da)) if "seed" in da.dims else 1
 
 
 def _seed_error(std, n):

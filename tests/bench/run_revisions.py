@@ -15,20 +15,17 @@ import subprocess
 import sys
 import tempfile
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
+from hash_trajectories import fingerprint  # noqa: E402  (data, result attributes, config)
+
 CHILD = r"""
-import hashlib, json, sys, time
+import json, sys, time
 from proliferate.engine import simulate
 shape, geometry, a_d, t_end, out = sys.argv[1:]
 c0 = time.process_time()
 simulate(dict(shape=shape, geometry=geometry, aspect=float(a_d), t_end=float(t_end), threads=1,
               progress_interval=1e9), out)
-cpu = time.process_time() - c0
-import netCDF4, numpy as np
-h = hashlib.sha256()
-with netCDF4.Dataset(out) as ds:
-    for name in sorted(ds.variables):
-        h.update(np.asarray(ds.variables[name][:]).tobytes())
-print(json.dumps(dict(cpu=cpu, sha=h.hexdigest()[:16])))
+print(json.dumps(dict(cpu=time.process_time() - c0)))
 """
 
 
@@ -57,12 +54,13 @@ def main(out_json, before, after, scenes, t_end):
                 _result(_start(src, shape, "disk", "2", 0.2, os.path.join(tmp, f"warm_{label}_{shape}.nc")))
         for scene in scenes:
             shape, geometry, a_d = scene.split(":")
-            procs = {label: _start(src, shape, geometry, a_d, t_end, os.path.join(tmp, f"{label}_{scene}.nc"))
+            outs = {label: os.path.join(tmp, f"{label}_{scene}.nc") for label in ("before", "after")}
+            procs = {label: _start(src, shape, geometry, a_d, t_end, outs[label])
                      for label, src in (("before", before), ("after", after))}
             res = {label: _result(p) for label, p in procs.items()}
             row = dict(scene=scene, t_end=t_end, cpu_before=res["before"]["cpu"], cpu_after=res["after"]["cpu"],
                        before_over_after=res["before"]["cpu"] / res["after"]["cpu"],
-                       identical=res["before"]["sha"] == res["after"]["sha"])
+                       identical=fingerprint(outs["before"]) == fingerprint(outs["after"]))
             print(json.dumps(row), flush=True)
             rows.append(row)
     with open(out_json, "w") as fh:

@@ -13,8 +13,11 @@ import subprocess
 import sys
 import tempfile
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
+from hash_trajectories import fingerprint  # noqa: E402  (data, result attributes, config)
+
 CHILD = r"""
-import hashlib, json, sys, time
+import json, sys, time
 c0, w0 = time.process_time(), time.perf_counter()
 from proliferate.engine import dynamics as D
 from proliferate.engine import engine as E
@@ -24,21 +27,16 @@ if variant == "parallel":
     E.Engine._kernels = lambda self: D
 simulate(dict(shape=shape, geometry=geometry, aspect=float(a_d), t_end=float(t_end), threads=1,
               progress_interval=1e9), out)
-import netCDF4, numpy as np
-h = hashlib.sha256()
-with netCDF4.Dataset(out) as ds:
-    for name in sorted(ds.variables):
-        h.update(np.asarray(ds.variables[name][:]).tobytes())
-print(json.dumps(dict(cpu=time.process_time() - c0, wall=time.perf_counter() - w0, sha=h.hexdigest()[:16])))
+print(json.dumps(dict(cpu=time.process_time() - c0, wall=time.perf_counter() - w0)))
 """
 
 
 def run_pair(scene, t_end, tmp):
     shape, geometry, a_d = scene.split(":")
     env = dict(os.environ, NUMBA_NUM_THREADS="1")
-    procs = {}
+    procs, outs = {}, {}
     for variant in ("serial", "parallel"):
-        out = os.path.join(tmp, f"{variant}_{shape}_{geometry}_{a_d}.nc")
+        out = outs[variant] = os.path.join(tmp, f"{variant}_{shape}_{geometry}_{a_d}.nc")
         procs[variant] = subprocess.Popen([sys.executable, "-c", CHILD, variant, shape, geometry, a_d, str(t_end), out],
                                           env=env, stdout=subprocess.PIPE, text=True)
     row = {"scene": scene, "t_end": t_end}
@@ -47,7 +45,7 @@ def run_pair(scene, t_end, tmp):
         if p.returncode != 0:
             raise SystemExit(f"{variant} run of {scene} failed ({p.returncode})")
         row[variant] = json.loads(stdout.strip().splitlines()[-1])
-    row["identical"] = row["serial"]["sha"] == row["parallel"]["sha"]
+    row["identical"] = fingerprint(outs["serial"]) == fingerprint(outs["parallel"])
     row["cpu_ratio_serial_over_parallel"] = row["serial"]["cpu"] / row["parallel"]["cpu"]
     return row
 

@@ -8,7 +8,7 @@ import functools
 import numpy as np
 import scipy.spatial
 
-from .._numba import jit
+from .._numba import inlined, jit
 from ..contacts.ellipse import CROSSING
 from ..contacts.forces import ellipse_pair_force
 from ..contacts.potentials import ellipse_overlap_area, ellipse_wall_energy
@@ -67,9 +67,7 @@ def pair(x1, y1, c1, s1, a1, b1, x2, y2, c2, s2, a2, b2, rc, stiffness, smoothin
     return fx, fy, t1, t2, cx, cy, h, kind
 
 
-# the same law, inlined into its caller (``shapes.kernels.pair_inlined``); not cached on its
-# own, where it would share ``pair``'s cache files (same function, same line)
-pair_inlined = jit(inline="always", cache=False)(pair.py_func)
+pair_inlined = inlined(pair)  # for shapes.kernels.pair_inlined
 
 
 @jit()

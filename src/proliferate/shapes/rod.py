@@ -8,7 +8,7 @@ kernel works on the inner frame: half-extents ``hx = L/2 - R_c``, ``hy = W/2 - R
 
 import numpy as np
 
-from .._numba import jit
+from .._numba import inlined, jit
 from ..contacts.forces import rod_pair_force
 from ..contacts.potentials import rod_pair_energy, rod_wall_energy
 from ..param import Param as P
@@ -72,9 +72,7 @@ def pair(x1, y1, c1, s1, hx1, hy1, x2, y2, c2, s2, hx2, hy2, rc, stiffness, smoo
     return fx, fy, t1, t2, cx, cy, h, kind
 
 
-# the same law, inlined into its caller (``shapes.kernels.pair_inlined``); not cached on its
-# own, where it would share ``pair``'s cache files (same function, same line)
-pair_inlined = jit(inline="always", cache=False)(pair.py_func)
+pair_inlined = inlined(pair)  # for shapes.kernels.pair_inlined
 
 
 @jit()

@@ -11,6 +11,7 @@ import xarray as xr
 
 from .. import analysis as A
 from ..io import read_trajectory
+from ..seeds import seed_count, seed_spread
 from ..shapes import ensemble_aspect
 
 def _load(runs):
@@ -49,16 +50,6 @@ def aggregate_runs(paths, by_geometry=False):
     ds = xr.Dataset(out, coords=coords)
     ds.attrs.update({k: v for k, v in first.attrs.items() if k not in ("shape", "aspect", "seed", "geometry", "source_config")})
     return ds
-
-
-def seed_count(da):
-    """How many seeds have a finite value, per point."""
-    return np.isfinite(da).sum("seed")
-
-
-def seed_spread(da):
-    """Standard deviation between seeds (ddof = 1; NaN with fewer than two finite)."""
-    return da.std("seed", skipna=True, ddof=1).where(seed_count(da) >= 2)
 
 
 def with_seed_spread(ds, names=None):
