@@ -208,6 +208,14 @@ def test_paper_window_states_each_starts_statistics_as_the_workflows_studies_giv
     assert float(cells[3]) == pytest.approx(float(ch["sigma_xx_mean"]) / float(ch["sigma_yy_mean"]), abs=5e-4)
     assert float(cells[4]) == pytest.approx(float(ov["overlap_median"]), abs=5e-5)
     assert cells[-1] == ("yes" if int(ov["overlap_ok"]) else "**no**")
+    # a run not complete: no steady verdict, but the same rows over its frames so far, marked partial
+    import dataclasses
+
+    partial = dataclasses.replace(traj, attrs=dict(traj.attrs, complete="false"))
+    text = pw.section(out, partial, 1.0, 2.0, [1.0])
+    assert "not decided" in text and "**Partial run:**" in text
+    after = text.split("**Partial run:**")[1]  # the statistics below the window table
+    assert [r for r in after.splitlines() if r.startswith("| 1 |")] == [rows[0]]
     # a disk run: v_dev and the global order as the disk study's time means
     from proliferate.studies import disk
 

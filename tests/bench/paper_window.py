@@ -3,7 +3,8 @@
 (channel) or v_dev and global order (disk), and the particle count, with the steady
 state's start where the run is complete (``proliferate.speed_accuracy.window``).  For a
 complete run also the statistics over the steady window, from the measured start and from
-each ``--start`` (default: ``analysis.steady_state_from`` of config/paper.yaml):
+each ``--start`` (default: ``analysis.steady_state_from`` of config/paper.yaml); for a run
+not complete the same statistics from each ``--start`` to its last frame, marked partial:
 the channel's Q_yy and stress anisotropy (``studies.channel``) or the disk's v_dev and
 global order (``studies.disk``) and, for either domain,
 the overlaps against the criterion (``studies.overlap``), so that a window's choice shows
@@ -20,6 +21,7 @@ Run: python tests/bench/paper_window.py OUT.md RUN.nc [RUN.nc ...]   [--span 2] 
 """
 
 import argparse
+import dataclasses
 import os
 import tempfile
 
@@ -73,17 +75,29 @@ def section(path, traj, span, band, other_starts=()):
         lines.append(f"| {end:g} | {ds['n_particles'].values[k]:.0f} | " + " | ".join(cells) + f" | {mark} |")
     if traj.complete and start is not None:
         lines += window_statistics(traj, [start, *other_starts], band)
+    elif not traj.complete and other_starts:  # no verdict, but the numbers so far
+        lines += window_statistics(_frames_so_far(traj), list(other_starts), band, partial=True)
     return "\n".join(lines) + "\n"
+
+
+def _frames_so_far(traj):
+    """A partial run's frames, which the studies would refuse (an incomplete run's
+    statistics must never pass for a run's): handed over as complete on purpose, for
+    rows that ``window_statistics(partial=True)`` labels as the frames so far."""
+    return dataclasses.replace(traj, attrs=dict(traj.attrs, complete="true"),
+                               source=f"{traj.source} (the frames so far)")
 
 
 def _mean_and_spread(ds, name, spread):
     return f"{float(ds[name]):.3f} +- {float(ds[spread]):.3f}"
 
 
-def window_statistics(traj, starts, band):
+def window_statistics(traj, starts, band, partial=False):
     """Rows of the steady window's statistics from each start inside the run (the
     channel's Q_yy and stress anisotropy, or the disk's v_dev and global order, as the
-    workflow's studies give them; and the overlaps against the criterion)."""
+    workflow's studies give them; and the overlaps against the criterion).  ``partial``:
+    the run is not complete, so the rows end at its last frame and say nothing of where
+    it becomes steady."""
     t_last = float(traj.time[-1])
     starts = sorted(t for t in set(starts) if t is not None and t < t_last)
     is_channel = traj.config["geometry"] == "channel"
@@ -104,10 +118,13 @@ def window_statistics(traj, starts, band):
         cells.append("yes" if int(ov["overlap_ok"]) else "**no**")
         lines.append("| " + " | ".join(cells) + " |")
     where = f"centre band {band:g}" if is_channel else f"overlap median within {band:g} of the centre"
+    so_far = (" **Partial run:** the statistics of the frames so far, from each start given (`--start`); "
+              "not a steady state's, which a run not complete cannot show.") if partial else ""
     return ["", f"Statistics of the window from each start to t = {t_last:g} ({where}; "
             f"overlap criterion: median <= {overlap.MEDIAN_BOUND:g} W at the centre, largest <= {overlap.LARGEST_BOUND:g} W "
             "between settled particles, with a partner just born at most that plus the birth protrusion (`newborn_bound`), "
-            "no deep contact; `studies.channel`, `studies.disk`, `studies.overlap`; +- the spread over the window's frames):", ""] + lines
+            "no deep contact; `studies.channel`, `studies.disk`, `studies.overlap`; +- the spread over the window's frames)."
+            + so_far, ""] + lines
 
 
 def main():
