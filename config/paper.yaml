@@ -20,9 +20,11 @@ simulation:
   # to the end, with Q_yy and the stress anisotropy the same from 10 as from 14 (the table
   # there). Rods of a_d 2 in this disk (area 7854, ~5,750 rods) were steady from t = 10
   # too (session 24, same file), with v_dev and the global order the same from 10 as from
-  # 14. No ellipse scene is measured at this scale. Statistics from 12 keep the 2 time units of margin that the
-  # default scale keeps (docs/speed_accuracy.md, "Where a run becomes steady"), and the
-  # claims report marks a run whose window drifts.
+  # 14. Ellipses of a_d 2 in this channel (session 26, docs/paper_window_ellipses.md,
+  # partial to t = 14.6) hold a flat count from t = 10, but no ellipse run at this scale
+  # is complete yet. Statistics from 12 keep the 2 time units of margin that the default
+  # scale keeps (docs/speed_accuracy.md, "Where a run becomes steady"), and the claims
+  # report marks a run whose window drifts.
   t_end: 22.0
   # central pressure ~11x (channel) and ~5.6x (disk) the default channel's: contacts
   # stiffened by the same factor keep the overlaps as small (proliferate.stiffness)
