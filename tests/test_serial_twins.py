@@ -129,10 +129,41 @@ def test_the_pair_kernels_twin_inlines_the_pair_law_and_the_parallel_kernel_call
     1.09-1.14x less CPU, docs/run_revisions_inline.json; same results to the bit: the
     first test here)."""
     from proliferate.shapes import ellipse, kernels, rod
-    assert D._pair_kernel.py_func.__globals__["pair_law"] is kernels.pair
-    assert serial._pair_kernel.py_func.__globals__["pair_law"] is kernels.pair_inlined
-    for law in (kernels.pair_inlined, rod.pair_inlined, ellipse.pair_inlined):
+    par, twin = D._pair_kernel.py_func.__globals__, serial._pair_kernel.py_func.__globals__
+    assert par["pair_law"] is kernels.pair and par["pair_law_plain"] is kernels.pair_plain
+    assert twin["pair_law"] is kernels.pair_inlined and twin["pair_law_plain"] is kernels.pair_plain_inlined
+    for law in (kernels.pair_inlined, kernels.pair_plain_inlined, rod.contact_inlined, ellipse.pair_inlined):
         assert law.targetoptions.get("inline") == "always"
-    for law in (rod.pair, ellipse.pair):  # called, so each compiles once and is cached
+    for law in (rod.contact, ellipse.pair):  # called, so each compiles once and is cached
         assert law.targetoptions.get("inline", "never") == "never"
-        assert law.py_func is {rod.pair: rod.pair_inlined, ellipse.pair: ellipse.pair_inlined}[law].py_func
+        assert law.py_func is {rod.contact: rod.contact_inlined, ellipse.pair: ellipse.pair_inlined}[law].py_func
+    # the twin takes its particles as one chunk: one scratch allocation per evaluation
+    assert par["PAIR_CHUNKS"] > 1 and twin["PAIR_CHUNKS"] == 1
+
+
+@pytest.mark.parametrize("shape,a_d", [("rod", 0.5), ("rod", 4.0), ("ellipse", 2.0)])
+def test_the_pair_law_without_scratch_is_the_pair_law_of_the_shapes_that_need_none(shape, a_d):
+    """The pair kernel hands the scratch arrays only to the laws that use them
+    (``shapes.kernels.pair_needs_scratch``; an array passed into a call per pair costs two
+    atomic reference-count operations, session 27).  For the rods ``pair_plain`` is
+    ``pair`` to the bit whatever the scratch holds; the ellipses' root search needs it."""
+    from proliferate.shapes import kernels
+    m = contact_model(shape, a_d)
+    if shape == "ellipse":
+        assert kernels.pair_needs_scratch(m.shape)
+        return
+    assert not kernels.pair_needs_scratch(m.shape)
+    x, y, theta, length = _dense_frame(shape, a_d, n=120)
+    n = len(x)
+    w = new_work(n)
+    D.particle_bodies(n, m, growth_progress(length, a_d, m.width), theta, w)
+    junk = np.full(6, np.nan), np.ones(6, dtype=np.bool_)
+    touching = 0
+    for i in range(n):
+        for j in range(i + 1, n):
+            a = (m.shape, x[i], y[i], w.c[i], w.s[i], w.hx[i], w.hy[i], x[j], y[j], w.c[j], w.s[j], w.hx[j], w.hy[j],
+                 m.rc, m.stiffness, m.smoothing)
+            full, plain = kernels.pair(*a, *junk), kernels.pair_plain(*a)
+            assert full == plain  # tuples of floats: equal to the bit (NaN would fail)
+            touching += full[-1] != PAIR_NONE
+    assert touching > n  # many contacts compared, not only disjoint pairs

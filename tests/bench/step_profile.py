@@ -1,11 +1,15 @@
 """Where an explicit step's time goes, on a frame of a finished run: the particle bodies,
 the cell list, the pair kernel and the whole velocity evaluation, each timed from Python
-on one thread (microseconds per call); for ellipses also how many candidate pairs a
-separating axis rules out, how many the root search finds disjoint, how many touch.
+on one thread (microseconds per call), for the parallel kernels and for their serial
+twins (``engine.serial``: what every workflow simulation runs), side by side in one run;
+for ellipses also how many candidate pairs a separating axis rules out, how many the root
+search finds disjoint, how many touch.
 
 Run: python tests/bench/step_profile.py RUN.nc [T]   (T: the frame's time, default the last)
 (session 17, on session 16's ellipse_channel_ad0.5_seed0.nc at t = 12: the pair kernel is
-1.6 of 1.8 ms; docs/default_run_cost.md)
+1.6 of 1.8 ms; docs/default_run_cost.md.  Session 27: the twins' cell list had been 2.5x
+the parallel kernel's, from the atomic reference counting of arrays passed to a call per
+particle; docs/ellipse_speed.md)
 """
 import sys
 import time
@@ -15,17 +19,24 @@ import numpy as np
 
 from proliferate.config import validate
 from proliferate.contacts.ellipse import separated
+from proliferate._numba import serial_twin
 from proliferate.engine import dynamics as D
+from proliferate.engine import serial as S
 from proliferate.engine.model import N_COUNTERS, Particles, build, new_work
 from proliferate.io import read_trajectory
 
 
-def per_call_us(fn, reps=200):
+def per_call_us(fn, reps=100, rounds=9):
+    """The quickest of ``rounds`` batches of ``reps`` calls (microseconds per call): the
+    least disturbed figure on a shared machine."""
     fn()
-    t0 = time.perf_counter()
-    for _ in range(reps):
-        fn()
-    return (time.perf_counter() - t0) / reps * 1e6
+    best = np.inf
+    for _ in range(rounds):
+        t0 = time.perf_counter()
+        for _ in range(reps):
+            fn()
+        best = min(best, (time.perf_counter() - t0) / reps * 1e6)
+    return best
 
 
 class FrameState:
@@ -63,16 +74,23 @@ def main(path, t_at=None):
     fs = FrameState(path, t_at)
     n, model, grid, cfg, p, w, first, pj, pdx = fs.n, fs.model, fs.grid, fs.cfg, fs.p, fs.w, fs.first, fs.pj, fs.pdx
     counters = np.zeros(N_COUNTERS, dtype=np.int64)
-    times = {
-        "bodies": per_call_us(lambda: D.particle_bodies(n, model, p.g, p.theta, w)),
-        "cell list": per_call_us(lambda: D.skin_pairs(n, grid, p.x, p.y, w.rb, 0.0)),
-        "pair kernel": per_call_us(fs.pair_forces),
-        "velocities (all of it)": per_call_us(lambda: D.velocities(n, model, grid, p.x, p.y, p.theta, p.g, w,
-                                                                   counters, True)),
+    twin_velocities, twin_skin_pairs = serial_twin(D.velocities), serial_twin(D.skin_pairs)
+    kernels = {  # (parallel kernel, serial twin)
+        "bodies": (lambda: D.particle_bodies(n, model, p.g, p.theta, w),
+                   lambda: S.particle_bodies(n, model, p.g, p.theta, w)),
+        "cell list": (lambda: D.skin_pairs(n, grid, p.x, p.y, w.rb, 0.0),
+                      lambda: twin_skin_pairs(n, grid, p.x, p.y, w.rb, 0.0)),
+        "pair kernel": (fs.pair_forces,
+                        lambda: S.pair_forces(n, model, p.x, p.y, w, first, pj, pdx, False)),
+        "velocities (all of it)": (
+            lambda: D.velocities(n, model, grid, p.x, p.y, p.theta, p.g, w, counters, True),
+            lambda: twin_velocities(n, model, grid, p.x, p.y, p.theta, p.g, w, counters, True)),
     }
     print(f"{path}: t = {fs.t:.2f}, {n} particles, {first[n]} candidate pairs; microseconds per call, one thread")
-    for name, us in times.items():
-        print(f"  {name}: {us:.1f}")
+    print("  kernel: parallel kernel / serial twin (the workflow's) / their ratio (> 1: the twin is quicker)")
+    for name, (par, twin) in kernels.items():
+        a, b = per_call_us(par), per_call_us(twin)
+        print(f"  {name}: {a:.1f} / {b:.1f} / {a / b:.2f}")
     if cfg["shape"] == "ellipse":
         _out, kind, _m = fs.pair_forces()
         n_sep = n_disjoint = n_touch = 0

@@ -64,7 +64,14 @@ def _bodies_kernel(n, shape, a_d, width, rc, friction, g, th, L, c, s, hx, hy, r
 # The pair law of one candidate pair: a call in the parallel pair kernel, which is never
 # cached and so compiles in every process; inlined in its serial twin, which is cached and
 # runs every workflow simulation (``twin_globals``; ``shapes.kernels.pair_inlined``).
+# ``pair_law_plain`` for the shapes whose law takes no scratch arrays (the rods).
 pair_law = shape_kernels.pair
+pair_law_plain = shape_kernels.pair_plain
+
+# The parallel pair kernel deals its particles out in this many chunks (each with its own
+# scratch arrays), for an even load on any thread count; its serial twin takes them all as
+# one chunk, so that it allocates the scratch once per evaluation, not 2 x 256 times.
+PAIR_CHUNKS = 256
 
 
 @jit(calls_parallel=True)
@@ -74,16 +81,18 @@ def particle_bodies(n, m, g, th, w):
                      w.L, w.c, w.s, w.hx, w.hy, w.rb, w.mut, w.mur)
 
 
-@jit(parallel=True, twin_globals={"pair_law": shape_kernels.pair_inlined})
+@jit(parallel=True, twin_globals={"pair_law": shape_kernels.pair_inlined,
+                                   "pair_law_plain": shape_kernels.pair_plain_inlined, "PAIR_CHUNKS": 1})
 def _pair_kernel(n, shape, rc, stiffness, smoothing, x, y, c, s, hx, hy, first, pj, pdx, listed, rb, period):
     npairs = first[n]
     out = np.zeros((npairs, 8))
     kind = np.zeros(npairs, dtype=np.int8)
     measure = np.zeros(npairs)
-    nchunks = min(n, 256)
+    scratch = shape_kernels.pair_needs_scratch(shape)
+    nchunks = min(n, PAIR_CHUNKS)
     for ch in prange(nchunks):
-        roots = np.empty(6)
-        entering = np.empty(6, dtype=np.bool_)
+        roots = np.empty(6 if scratch else 0)  # a chunk's own: threads never share it
+        entering = np.empty(6 if scratch else 0, dtype=np.bool_)
         lo = ch * n // nchunks
         hi = (ch + 1) * n // nchunks
         for i in range(lo, hi):
@@ -97,10 +106,16 @@ def _pair_kernel(n, shape, rc, stiffness, smoothing, x, y, c, s, hx, hy, first, 
                     if not near:
                         continue  # kind stays PAIR_NONE
                 xj = x[j] + shift
-                fx, fy, ti, tj, cx, cy, h, k = pair_law(
-                    shape, x[i], y[i], c[i], s[i], hx[i], hy[i],
-                    xj, y[j], c[j], s[j], hx[j], hy[j], rc, stiffness, smoothing, roots, entering,
-                )
+                if scratch:
+                    fx, fy, ti, tj, cx, cy, h, k = pair_law(
+                        shape, x[i], y[i], c[i], s[i], hx[i], hy[i],
+                        xj, y[j], c[j], s[j], hx[j], hy[j], rc, stiffness, smoothing, roots, entering,
+                    )
+                else:
+                    fx, fy, ti, tj, cx, cy, h, k = pair_law_plain(
+                        shape, x[i], y[i], c[i], s[i], hx[i], hy[i],
+                        xj, y[j], c[j], s[j], hx[j], hy[j], rc, stiffness, smoothing,
+                    )
                 kind[q] = k
                 if k != PAIR_NONE:
                     out[q, 0] = fx

@@ -125,46 +125,6 @@ def nearest_image_overlap(xi, yi, ri, xj, yj, rj, period):
     return dx * dx + dy * dy < r * r, shift
 
 
-@jit(inline="always")  # inlined: the parallel cell list 23 instead of 30 us on a 429-rod frame (session 19)
-def candidates_of(i, x, y, rb, start, items, slot, idx, nx, ny, period, out_j, out_dx, width):
-    """Partners of ``i`` in its half stencil whose bounding circles overlap i's.
-
-    Writes up to ``width`` partners into row ``i`` of ``out_j`` (and the x-offset of the
-    partner's nearest periodic image into ``out_dx``); returns the full count, so the
-    caller can retry with wider rows.
-    """
-    iy = idx[i] // nx
-    ix = idx[i] - iy * nx
-    m = 0
-    xi = x[i]
-    yi = y[i]
-    ri = rb[i]
-    for s in range(5):
-        if s == 0:
-            k = iy * nx + ix
-            q0 = slot[i] + 1
-        else:
-            jx = ix + _STENCIL_X[s - 1]
-            jy = iy + _STENCIL_Y[s - 1]
-            if jy >= ny:
-                continue
-            if period > 0.0:
-                jx = jx % nx
-            elif jx < 0 or jx >= nx:
-                continue
-            k = jy * nx + jx
-            q0 = start[k]
-        for q in range(q0, start[k + 1]):
-            j = items[q]
-            near, shift = nearest_image_overlap(xi, yi, ri, x[j], y[j], rb[j], period)
-            if near:
-                if m < width:
-                    out_j[i, m] = j
-                    out_dx[i, m] = shift
-                m += 1
-    return m
-
-
 @jit(parallel=True)
 def candidate_pairs(n, x, y, rb, x0, y0, cell, nx, ny, period):
     """All candidate pairs: (first (n+1,), partner j, image shift dx), CSR by i.
@@ -178,8 +138,41 @@ def candidate_pairs(n, x, y, rb, x0, y0, cell, nx, ny, period):
     while True:
         rows_j = np.empty((n, width), dtype=np.int64)
         rows_dx = np.empty((n, width))
+        # Each i's partners in its half stencil, written out here rather than called: a
+        # call per particle that takes arrays increfs and decrefs each of them (atomic
+        # operations), which made the serial twin 2.5x slower than this kernel on one
+        # thread (session 27, a 405-rod frame: 52 against 21 us).
         for i in prange(n):
-            counts[i] = candidates_of(i, x, y, rb, start, items, slot, idx, nx, ny, period, rows_j, rows_dx, width)
+            iy = idx[i] // nx
+            ix = idx[i] - iy * nx
+            m = 0
+            xi = x[i]
+            yi = y[i]
+            ri = rb[i]
+            for s in range(5):
+                if s == 0:
+                    k = iy * nx + ix
+                    q0 = slot[i] + 1  # own cell: only the particles after i
+                else:
+                    jx = ix + _STENCIL_X[s - 1]
+                    jy = iy + _STENCIL_Y[s - 1]
+                    if jy >= ny:
+                        continue
+                    if period > 0.0:
+                        jx = jx % nx
+                    elif jx < 0 or jx >= nx:
+                        continue
+                    k = jy * nx + jx
+                    q0 = start[k]
+                for q in range(q0, start[k + 1]):
+                    j = items[q]
+                    near, shift = nearest_image_overlap(xi, yi, ri, x[j], y[j], rb[j], period)
+                    if near:
+                        if m < width:
+                            rows_j[i, m] = j
+                            rows_dx[i, m] = shift
+                        m += 1
+            counts[i] = m  # the full count: a row that overflowed is redone wider
         widest = 0
         for i in range(n):
             widest = max(widest, counts[i])

@@ -15,13 +15,22 @@ Per step on one thread the ellipses' twins cost what the parallel kernels do, th
 about 1.1x (session 20, whole runs side by side, ``tests/bench/serial_engine.py``: rod
 disk at a_d 2 0.60x the CPU with the compilation counted, ellipse channel at a_d 2 0.87x,
 rod channel at a_d 0.75 1.07x; on dense frames the rod pair kernel 1.06x, the cell list
-1.25x; the rods' gap is not explained), so over the default grid the rods break about
+1.25x; the rods' gap was explained in session 27, below), so over the default grid the rods break about
 even and the ellipses save the compilation (docs/default_run_cost.md).
 
 Since session 25 the twin of the pair kernel inlines the pair law, which the parallel
 kernel calls (``dynamics.pair_law``, ``_numba.jit(twin_globals=...)``): the same
 arithmetic, 1.09-1.14x less CPU for whole default runs of both shapes, 20 s more to
-compile once (docs/ellipse_speed.md)."""
+compile once (docs/ellipse_speed.md).
+
+Session 27 explained the rods' gap: an array passed into a call, or into an inlined
+function, inside a loop is increfed and decrefed there, two atomic operations per array
+and iteration, and the twin paid them where the parallel kernel's loop body (a gufunc of
+its own) did not.  The cell list's row pass is written out in its loop
+(``neighbours.candidate_pairs``), the rods' pair law takes no scratch arrays
+(``shapes.kernels.pair_plain``), and the twin's pair kernel takes its particles as one
+chunk (``dynamics.PAIR_CHUNKS``): the same arithmetic in the same order, so the same
+results to the bit (docs/ellipse_speed.md, *Session 27*)."""
 
 from .._numba import serial_twin
 from . import dynamics as D

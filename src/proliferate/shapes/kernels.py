@@ -33,10 +33,33 @@ def pair_inlined(shape, x1, y1, c1, s1, hx1, hy1, x2, y2, c2, s2, hx2, hy2, rc, 
     the parallel kernel, compiled in every process, would compile the whole ellipse
     chain with it (57 s, not 17; docs/ellipse_speed.md, session 19)."""
     if shape == rod.CODE:
-        return rod.pair_inlined(x1, y1, c1, s1, hx1, hy1, x2, y2, c2, s2, hx2, hy2, rc, stiffness, smoothing, roots,
-                                entering)
+        return rod.contact_inlined(x1, y1, c1, s1, hx1, hy1, x2, y2, c2, s2, hx2, hy2, rc, stiffness, smoothing)
     return ellipse.pair_inlined(x1, y1, c1, s1, hx1, hy1, x2, y2, c2, s2, hx2, hy2, rc, stiffness, smoothing, roots,
                                 entering)
+
+
+# A pair kernel hands the scratch arrays only to the laws that use them.  Passing an array
+# into a call, or into an inlined function, increfs and decrefs it there (two atomic
+# operations each time); per candidate pair that was a quarter of the rods' pair kernel
+# (session 27).  The laws of the shapes for which ``pair_needs_scratch`` is False take
+# scalars only, through ``pair_plain``.
+
+@jit(inline="always")
+def pair_needs_scratch(shape):
+    """Whether the shape's pair law uses the scratch arrays (the ellipses' root search)."""
+    return shape != rod.CODE
+
+
+@jit(inline="always")
+def pair_plain(shape, x1, y1, c1, s1, hx1, hy1, x2, y2, c2, s2, hx2, hy2, rc, stiffness, smoothing):
+    """:func:`pair` of a shape that needs no scratch (``pair_needs_scratch`` False: the rods)."""
+    return rod.contact(x1, y1, c1, s1, hx1, hy1, x2, y2, c2, s2, hx2, hy2, rc, stiffness, smoothing)
+
+
+@jit(inline="always")
+def pair_plain_inlined(shape, x1, y1, c1, s1, hx1, hy1, x2, y2, c2, s2, hx2, hy2, rc, stiffness, smoothing):
+    """:func:`pair_plain` with the law inlined (as :func:`pair_inlined`)."""
+    return rod.contact_inlined(x1, y1, c1, s1, hx1, hy1, x2, y2, c2, s2, hx2, hy2, rc, stiffness, smoothing)
 
 
 @jit(inline="always")

@@ -60,9 +60,10 @@ def body(length, width, rc):
 
 
 @jit()
-def pair(x1, y1, c1, s1, hx1, hy1, x2, y2, c2, s2, hx2, hy2, rc, stiffness, smoothing, roots, entering):
+def contact(x1, y1, c1, s1, hx1, hy1, x2, y2, c2, s2, hx2, hy2, rc, stiffness, smoothing):
     """Hertz contact of two rods of corner radius rc: (fx, fy, tau1, tau2, cx, cy,
-    overlap depth, kind); deep when the inner frames interpenetrate."""
+    overlap depth, kind); deep when the inner frames interpenetrate.  Scalars only: the
+    rods need no scratch (``shapes.kernels.pair_plain``)."""
     fx, fy, t1, t2, cx, cy, h = rod_pair_force(
         x1, y1, c1, s1, hx1, hy1, rc, x2, y2, c2, s2, hx2, hy2, rc, stiffness, smoothing,
     )
@@ -72,7 +73,13 @@ def pair(x1, y1, c1, s1, hx1, hy1, x2, y2, c2, s2, hx2, hy2, rc, stiffness, smoo
     return fx, fy, t1, t2, cx, cy, h, kind
 
 
-pair_inlined = inlined(pair)  # for shapes.kernels.pair_inlined
+contact_inlined = inlined(contact)  # for shapes.kernels.pair_plain_inlined
+
+
+@jit()
+def pair(x1, y1, c1, s1, hx1, hy1, x2, y2, c2, s2, hx2, hy2, rc, stiffness, smoothing, roots, entering):
+    """:func:`contact` with the shapes' common signature (the scratch goes unused)."""
+    return contact(x1, y1, c1, s1, hx1, hy1, x2, y2, c2, s2, hx2, hy2, rc, stiffness, smoothing)
 
 
 @jit()
