@@ -47,7 +47,7 @@ from .ellipse import (
 from .rounded_rect import contact_smoothing, frame_contact, frame_half_extents, frames_apart
 
 
-@jit(inline="always")  # into shapes.rod.pair and rod.pair_inlined: one call fewer per candidate pair
+@jit(inline="always")  # into shapes.rod.contact and rod.contact_inlined: one call fewer per candidate pair
 def rod_pair_force(x1, y1, c1, s1, hx1, hy1, rc1, x2, y2, c2, s2, hx2, hy2, rc2, stiffness, smoothing):
     """Hertzian repulsion between two rounded rectangles given by their inner frames.
 
