@@ -85,7 +85,7 @@ def test_the_prior_file_round_trips_and_the_shipped_one_covers_the_default_grid(
                 assert f"{shape}_{geometry}_ad{aspect:g}" in shipped  # measured, not interpolated
 
 
-def _bench(name):
+def _bench_script(name):
     """A script of tests/bench as a module."""
     import importlib.util
     spec = importlib.util.spec_from_file_location(name, os.path.join(os.path.dirname(__file__), "bench", f"{name}.py"))
@@ -95,7 +95,7 @@ def _bench(name):
 
 
 def _workflow_cost():
-    return _bench("workflow_cost")
+    return _bench_script("workflow_cost")
 
 
 def test_workflow_cost_by_seed_sums_each_seeds_simulations(tmp_path, capsys):
@@ -134,7 +134,7 @@ def test_run_revisions_table_states_each_scene_of_its_json(tmp_path):
     """tests/bench/run_revisions.py --table: the docs quote an A/B of whole runs from its
     JSON, generated, not copied; a run that was not byte-identical says so."""
     import json
-    rr = _bench("run_revisions")
+    rr = _bench_script("run_revisions")
     path = tmp_path / "ab.json"
     runs = [dict(scene="rod:channel:0.5", t_end=8.0, cpu_before=137.2, cpu_after=83.6, before_over_after=137.2 / 83.6,
                  identical=True),
