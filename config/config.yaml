@@ -1,6 +1,6 @@
-# Default reproduction: laptop scale, 2 cores: 67 minutes on session 21's machine (ellipse_stiffness
-# 550); at 450, 38 on session 19's and 75 on session 20's (the 4-a_d grid of before: 23 on session
-# 19's, 62 to 82 on earlier machines; docs/default_run_cost.md). See README.md.
+# Default reproduction: laptop scale, 2 cores: 51 minutes in a fresh clone on session 27's machine
+# (60 on session 26's before the serial twins' speed-up; machines of this kind differ by up to 2x:
+# docs/default_run_cost.md). See README.md.
 grid:
   shape: [rod, ellipse]
   aspect: [0.5, 0.75, 1.0, 1.25, 1.5, 2.0, 3.0, 4.0]  # both sides of 4/3 (issue 11)
