@@ -42,3 +42,19 @@ def test_the_report_keeps_two_runs_of_a_scene_apart(tmp_path, capsys):
     # from t, segments, commits, wall, reached t
     assert [(c[3], c[4], c[5], c[7], c[9]) for c in cells] == [
         ("", "1", "aaa", "1000", "10.000"), ("0", "2", "bbb", "1400", "10.700")]
+
+
+def test_the_report_marks_sums_that_include_a_segment_rebuilt_from_its_log(tmp_path, capsys):
+    """A segment killed with its session writes no row; the row rebuilt from its log says
+    ``estimated``, and the run's wall and CPU sums say that they include it."""
+    rows = [{"scene": "channel", "shape": "ellipse", "aspect": 2.0, "commit": "ccc", "wall": 100.0, "cpu": 190.0,
+             "exit": 143, "threads": 2, "complete": False, "resumed_from": 0.0, "last_progress": _progress(1.0, 50)},
+            {"scene": "channel", "shape": "ellipse", "aspect": 2.0, "commit": "ccc", "wall": 480.0, "cpu": 960.0,
+             "exit": None, "threads": 2, "complete": False, "resumed_from": 1.0, "last_progress": _progress(1.2, 60),
+             "estimated": "rebuilt from the log: CPU taken as 2 x wall"}]
+    with open(tmp_path / "segments.jsonl", "w") as fh:
+        fh.writelines(json.dumps(r) + "\n" for r in rows)
+    paper_scale.report(str(tmp_path))
+    line = [x for x in capsys.readouterr().out.splitlines() if x.startswith("| ellipse")][0]
+    cells = [c.strip() for c in line.strip("|").split("|")]
+    assert (cells[7], cells[8]) == ("580 (incl. 1 estimated)", "1150 (incl. 1 estimated)")

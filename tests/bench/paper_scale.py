@@ -126,8 +126,15 @@ def _run_row(shape, aspect, scene, seg):
     t, t_end, n = (m.group(1), m.group(2), m.group(3)) if m else ("", "", "")
     start = seg[0].get("resumed_from")  # unknown on rows written before the key
     return (f"| {shape} | {aspect:g} | {scene} | {'' if start is None else f'{start:g}'} | {len(seg)} | {', '.join(sorted({r['commit'] for r in seg}))} | "
-            f"{', '.join(sorted({str(r['threads']) for r in seg}))} | {sum(r['wall'] for r in seg):.0f} | "
-            f"{sum(r['cpu'] for r in seg):.0f} | {t} | {t_end} | {n} | {'yes' if seg[-1]['complete'] else 'no'} |")
+            f"{', '.join(sorted({str(r['threads']) for r in seg}))} | {sum(r['wall'] for r in seg):.0f}{_estimated(seg)} | "
+            f"{sum(r['cpu'] for r in seg):.0f}{_estimated(seg)} | {t} | {t_end} | {n} | {'yes' if seg[-1]['complete'] else 'no'} |")
+
+
+def _estimated(seg):
+    """A mark on sums that include a segment rebuilt from its log (a segment killed with
+    its session writes no row; its row says ``estimated`` and how)."""
+    k = sum(1 for r in seg if r.get("estimated"))
+    return f" (incl. {k} estimated)" if k else ""
 
 
 def main():
