@@ -21,7 +21,7 @@ simulation:
   # there). Rods of a_d 2 in this disk (area 7854, ~5,750 rods) were steady from t = 10
   # too (session 24, same file), with v_dev and the global order the same from 10 as from
   # 14. Ellipses of a_d 2 in this channel (sessions 26-27, docs/paper_window_ellipses.md,
-  # partial to t = 16.1) hold a flat count from t = 10 (~3,140), and their windows ending at
+  # partial to t = 17.3) hold a flat count from t = 10 (~3,140), and their windows ending at
   # 12 and 14 are within the settling rule of (14, 16], Q_yy 0.49 throughout; no ellipse run
   # at this scale is complete yet. Statistics from 12 keep the 2 time units of margin that the default
   # scale keeps (docs/speed_accuracy.md, "Where a run becomes steady"), and the claims
